@@ -313,7 +313,7 @@ end
 local function read_action(env, name)
   local t, path = declared_table(env, "D_act", name)
   if RESERVED_FIELDS[name] then
-    raise_at(path, "'%s' is reserved for fluent fields and cannot name an action", name)
+    raise_at(path, "reserved name (name, arity and initially are fluent fields)")
   end
   local poss = rawget(t, "Poss")
   if poss == nil then raise_at(path, "missing Poss") end

@@ -1,0 +1,56 @@
+-- Case: the domain may change between Do calls; a solutions iterator keeps what it read
+-- (SPEC §2, rule 28, COMPATIBILITY item 16).
+-- Why:
+--  * §2: the sets and tables are read at every Do call. Checks run in order, so a lua check
+--    that changes a global declaration is seen by the following checks: flag.initially
+--    false -> ?flag fails; adding "late" to D_act (with its table) makes {late} legal;
+--    replacing a Poss changes the result; removing a name makes it unknown again.
+--  * Rule 28 / item 16: solutions reads the domain and the program when called; changes
+--    made afterwards (a new initially, a new Poss, a changed program table) are not seen by
+--    that iterator: 1 execution of {?flag; a} from the old domain; the program's second
+--    statement, replaced after the call, still runs as it was.
+require "golog"
+
+D_fluents = Set{"flag"}
+D_act = Set{"a"}
+D_proc = Set{}
+flag = {name = "flag", arity = 0, initially = true}
+a = {name = "a", Poss = function() return true end}
+
+return {
+  {"do", program = {{"?", {"flag"}}, {"a"}}, trace = "a", failure = false},
+  {"lua", run = function(g) flag.initially = false; return true end, value = true},
+  {"do", program = {{"?", {"flag"}}, {"a"}}, trace = "", failure = true},
+  {"lua", run = function(g) flag.initially = function() return true end; return true end, value = true},
+  {"do", program = {{"?", {"flag"}}, {"a"}}, trace = "a", failure = false},
+  {"do", program = {{"late"}}, error = {"late"}},
+  {"lua", run = function(g)
+    D_act.late = true
+    late = {name = "late", Poss = function() return true end}
+    return true
+  end, value = true},
+  {"do", program = {{"late"}}, trace = "late", failure = false},
+  {"lua", run = function(g) late.Poss = function() return false end; return true end, value = true},
+  {"do", program = {{"late"}}, trace = "", failure = true},
+  {"lua", run = function(g) D_act.late = nil; return true end, value = true},
+  {"do", program = {{"late"}}, error = {"late"}},
+  {"lua", run = function(g)
+    local program = {{"?", {"flag"}}, {"a"}}
+    local f, st, ctl = g.solutions(program, {})
+    flag.initially = false
+    a.Poss = function() return false end
+    program[2] = {"nosuch_later"}
+    local n, first = 0, nil
+    while true do
+      local s2 = f(st, ctl)
+      if s2 == nil then break end
+      ctl = s2
+      n = n + 1
+      first = first or s2[1][1]
+    end
+    flag.initially = true
+    a.Poss = function() return true end
+    return {n, first}
+  end, value = {1, "a"}},
+  {"do", program = {{"?", {"flag"}}, {"a"}}, trace = "a", failure = false},
+}

@@ -1,0 +1,45 @@
+#!/bin/sh
+# Run the compat corpus on one implementation under every stock interpreter found among
+# lua5.1, lua5.4 and luajit.
+#
+#   compat_tests/run-stock.sh reference|native [-v]
+#
+# A missing interpreter is reported as SKIPPED (never as passed). With
+# GOLOG_REQUIRE_ALL_HOSTS=1 a missing interpreter is an error. Exits non-zero when any
+# host failed (or was required but missing).
+set -u
+impl="${1:-}"
+case "$impl" in
+  reference|native|preloaded) ;;
+  *) echo "usage: $0 reference|native [-v]" >&2; exit 2 ;;
+esac
+shift
+here=$(cd "$(dirname "$0")" && pwd)
+status=0
+summary=""
+for lua in lua5.1 lua5.4 luajit; do
+  if ! command -v "$lua" >/dev/null 2>&1; then
+    if [ "${GOLOG_REQUIRE_ALL_HOSTS:-0}" = "1" ]; then
+      echo "== $lua: MISSING (GOLOG_REQUIRE_ALL_HOSTS=1)"
+      summary="$summary
+$lua: MISSING"
+      status=1
+    else
+      echo "== $lua: SKIPPED (not installed)"
+      summary="$summary
+$lua: SKIPPED"
+    fi
+    continue
+  fi
+  echo "== $lua ($impl)"
+  if "$lua" "$here/run.lua" --impl "$impl" "$@" "$here"/cases/*.lua; then
+    summary="$summary
+$lua: passed"
+  else
+    summary="$summary
+$lua: FAILED"
+    status=1
+  fi
+done
+echo "== summary ($impl):$summary"
+exit $status

@@ -1,0 +1,69 @@
+-- Command-line runner for the compat corpus.
+--
+--   lua compat_tests/run.lua --impl reference|native|preloaded [-v] FILES...
+--
+-- Works from any working directory: the repository root is derived from this file's path
+-- (arg[0]). Case FILES are taken as given (relative to the current directory).
+--   --impl reference  puts <root>/lua/?.lua first on package.path
+--   --impl native     puts <root>/target/modules/<host>/?.so first on package.cpath,
+--                     <host> = luajit | lua51 | lua54, detected from the interpreter
+--   --impl preloaded  uses whatever `require "golog"` already gives
+-- Prints the driver's lines and closes with `compat: N passed, N failed`; exits 1 when a
+-- check failed (or on bad usage), 0 otherwise.
+
+local function usage(msg)
+  io.stderr:write("run.lua: ", msg, "\n",
+    "usage: lua compat_tests/run.lua --impl reference|native|preloaded [-v] FILES...\n")
+  os.exit(1)
+end
+
+local script = (arg and arg[0]) or "compat_tests/run.lua"
+local dir = script:match("^(.*)[/\\][^/\\]*$") or "."
+local root = dir .. "/.."
+
+local impl, verbose, files = nil, false, {}
+local i = 1
+while arg and arg[i] do
+  local a = arg[i]
+  if a == "--impl" then
+    i = i + 1
+    impl = arg[i]
+  elseif a:match("^%-%-impl=") then
+    impl = a:sub(8)
+  elseif a == "-v" or a == "--verbose" then
+    verbose = true
+  elseif a:sub(1, 1) == "-" and a ~= "-" then
+    usage("unknown option " .. a)
+  else
+    files[#files + 1] = a
+  end
+  i = i + 1
+end
+
+if impl ~= "reference" and impl ~= "native" and impl ~= "preloaded" then
+  usage("--impl must be reference, native or preloaded")
+end
+if #files == 0 then usage("no case files given") end
+
+local host
+if rawget(_G, "jit") then
+  host = "luajit"
+elseif _VERSION == "Lua 5.1" then
+  host = "lua51"
+elseif _VERSION == "Lua 5.4" then
+  host = "lua54"
+else
+  usage("unsupported host " .. tostring(_VERSION))
+end
+
+if impl == "reference" then
+  package.path = root .. "/lua/?.lua;" .. package.path
+elseif impl == "native" then
+  package.cpath = root .. "/target/modules/" .. host .. "/?.so;" .. package.cpath
+end
+
+local run = dofile(root .. "/compat_tests/driver.lua")
+local passed, failed = run(impl, files, { verbose = verbose })
+print(string.format("compat: %d passed, %d failed", passed, failed))
+if failed > 0 then os.exit(1) end
+os.exit(0)
