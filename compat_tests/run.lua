@@ -19,7 +19,15 @@ end
 
 local script = (arg and arg[0]) or "compat_tests/run.lua"
 local dir = script:match("^(.*)[/\\][^/\\]*$") or "."
-local root = dir .. "/.."
+local root
+if dir == "compat_tests" then
+  root = "."
+elseif dir:match("[/\\]compat_tests$") then
+  root = dir:match("^(.*)[/\\]compat_tests$")
+  if root == "" then root = "/" end
+else
+  root = dir .. "/.."
+end
 
 local impl, verbose, files = nil, false, {}
 local i = 1

@@ -988,7 +988,7 @@ end
 -- enumerate(node, scope, at, on_witness) calls on_witness(scope2) for each witness in order,
 -- depth-first, left to right, lazily; on_witness returns true to stop the enumeration, and
 -- enumerate returns true when it was stopped. A scope maps variable names to values, UNBOUND
--- for a quantified variable not yet bound. `at` is { node = situation, env = env }.
+-- for a quantified variable not yet bound. `at` is { node = situation, axiom_env = env }.
 
 local function resolve(term, scope)
   if term.var then return scope[term.var] end
@@ -1029,7 +1029,7 @@ end
 
 local function enumerate_atom(node, scope, at, on_witness)
   local decl = node.fluent
-  local value = fluent_value(decl, at.node, at.env)
+  local value = fluent_value(decl, at.node, at.axiom_env)
   if decl.arity == 0 then
     if value then return on_witness(scope) end
     return false
@@ -1178,8 +1178,10 @@ function Machine:truncate_path(len)
   self.path_len = len
 end
 
+-- Where formulas are evaluated: the situation, and the env that axioms called from there
+-- make the default of holds/has_fval inside them (SPEC §15 rule 24).
 function Machine:at()
-  return { node = self.node, env = self.env }
+  return { node = self.node, axiom_env = self.env }
 end
 
 function Machine:push_choice(choice)
@@ -1453,7 +1455,9 @@ local function holds_impl(f, s, opts)
   local domain = lazy_domain(helper_env(opts, "holds"))
   local node = read_situation(s, domain, "s")
   local formula = new_lowerer(domain):condition(f, new_context({}), "formula", 1)
-  return holds_once(formula, {}, { node = node, env = domain.env }) and true or false
+  -- Axioms called from here leave the default env of nested holds/has_fval as it is: only
+  -- Do and solutions set it (COMPATIBILITY.md item 18).
+  return holds_once(formula, {}, { node = node, axiom_env = nil }) and true or false
 end
 
 function M.holds(f, s, opts)
@@ -1497,7 +1501,7 @@ local function has_fval_impl(atom, s, opts)
     end
     args[i] = v
   end
-  local value = fluent_value(decl, node, domain.env)
+  local value = fluent_value(decl, node, nil)
   if k == 0 then return value end
   local matches = {}
   for i = 1, #value do

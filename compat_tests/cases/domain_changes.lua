@@ -8,7 +8,9 @@
 --  * Rule 28 / item 16: solutions reads the domain and the program when called; changes
 --    made afterwards (a new initially, a new Poss, a changed program table) are not seen by
 --    that iterator: 1 execution of {?flag; a} from the old domain; the program's second
---    statement, replaced after the call, still runs as it was.
+--    statement, replaced after the call, still runs as it was. COMPATIBILITY item 17: a
+--    table-valued initially is copied then too (emptied afterwards: the iterator still sees
+--    {{"k"}}, a later Do sees the empty value and fails with s2 = {}).
 require "golog"
 
 D_fluents = Set{"flag"}
@@ -53,4 +55,16 @@ return {
     return {n, first}
   end, value = {1, "a"}},
   {"do", program = {{"?", {"flag"}}, {"a"}}, trace = "a", failure = false},
+  {"lua", run = function(g)
+    -- COMPATIBILITY item 17: a table-valued initially is copied when solutions reads the
+    -- domain: emptying it afterwards is not seen by that iterator.
+    D_fluents.tv = true
+    tv = {name = "tv", arity = 1, initially = {{"k"}}}
+    local f, st = g.solutions({{"pi", {"X"}, {{"?", {"tv", {"X"}}}, {"a"}}}}, {})
+    tv.initially[1] = nil
+    local first = f(st, nil)
+    local second = f(st, first)
+    local later = g.Do({{"pi", {"X"}, {{"?", {"tv", {"X"}}}, {"a"}}}}, {})
+    return {first ~= nil, second == nil, #later}
+  end, value = {true, true, 0}},
 }

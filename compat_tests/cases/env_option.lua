@@ -7,6 +7,9 @@
 --  * Rule 24: holds/has_fval called by axioms without opts resolve in the calling Do's env
 --    (E's go.Poss calls has_fval on E's fluent "ready", which is not a global); called
 --    directly, they use opts.env or else the global table.
+--  * COMPATIBILITY item 18: an axiom run by Do with env H resolves its holds in H; run by a
+--    top-level holds with {env = H} it resolves in the global table (eflag is unknown there:
+--    an error naming it; Hg's axiom asks for the global gflag and works).
 --  * Rule 1: env is read with ordinary indexing: setmetatable({}, {__index = _G}) behaves as
 --    _G; an env whose own fields override some names and inherit the rest through __index
 --    mixes the two.
@@ -35,7 +38,24 @@ local G = setmetatable({}, {__index = _G})
 -- overrides go only: D_act etc. come from _G
 local M = setmetatable({go = {name = "go", Poss = function(s) return holds({"gflag"}, s) end}}, {__index = _G})
 
+-- COMPATIBILITY item 18: holds inside an axiom resolves in the env of the Do/solutions call
+-- running it; an axiom run by a top-level holds with opts.env does not pass that env on.
+local H = {
+  D_fluents = {outer = true, eflag = true},
+  D_act = {},
+  eflag = {name = "eflag", arity = 0, initially = true},
+  outer = {name = "outer", arity = 0, initially = function() return holds({"eflag"}) end},
+}
+local Hg = {
+  D_fluents = {outer = true},
+  D_act = {},
+  outer = {name = "outer", arity = 0, initially = function() return holds({"gflag"}) end},
+}
+
 return {
+  {"do", program = {{"?", {"outer"}}}, opts = {env = H}, trace = "", failure = false},
+  {"holds", formula = {"outer"}, opts = {env = Hg}, value = true},
+  {"holds", formula = {"outer"}, opts = {env = H}, error = {"eflag"}},
   {"do", program = {{"proc_run"}}, opts = {env = E}, trace = "go stop", failure = false},
   {"do", program = {{"proc_run"}, {"go"}}, opts = {env = E}, trace = "go stop", failure = true},
   {"do", program = {{"go"}}, trace = "", failure = true},

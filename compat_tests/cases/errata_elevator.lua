@@ -13,6 +13,9 @@
 --  * §13.4: has_fval({"on", {nil}}, {}) is {{"3"}, {"5"}}, tuples, not {{"3", "5"}}.
 --  * §13.6: Do does not consume its program: calling it twice on the same table gives the
 --    same trace twice (and the driver checks the program is unmodified after each check).
+--  * §11's example places: an initially value whose second tuple has 2 terms for arity 1
+--    raises naming "fluent on: value[2]" (when the while condition first needs on); a
+--    turnoff table without Poss raises naming "D_act.turnoff" (static, so even for {}).
 --  * §13.11 / §4: initially is called with no arguments (the paper wrote on.initially(N)):
 --    a recording initially sees select("#", ...) == 0. It must be called at least once, since
 --    the first Do in this file needs on's value in S0 (rule 20 fixes when, §12 allows more).
@@ -77,6 +80,11 @@ function counting_on.initially(...)
 end
 local E_count = setmetatable({on = counting_on}, {__index = _G})
 
+-- §11's own examples of places: "fluent on: value[2]" and "D_act.turnoff".
+local bad2_on = {name = "on", arity = 1, initially = {{"3"}, {"5", "x"}}, turnoff = on.turnoff}
+local E_bad2 = setmetatable({on = bad2_on}, {__index = _G})
+local E_noposs = setmetatable({turnoff = {name = "turnoff"}}, {__index = _G})
+
 return {
   {"do", program = {{"proc_control"}}, opts = {env = E_paper}, error = {"fluent on", "[1]"}},
   {"do", program = {{"proc_control"}}, opts = {env = E_assoc}, trace = "down(0) open", failure = false},
@@ -89,6 +97,8 @@ return {
     local s2 = g.Do(p, {})
     return {#s1, #s2, s1[10][1], s2[10][1], #p, p[1][1]}
   end, value = {10, 10, "open", "open", 1, "proc_control"}},
+  {"do", program = {{"proc_control"}}, opts = {env = E_bad2}, error = {"fluent on: value[2]"}},
+  {"do", program = {}, opts = {env = E_noposs}, error = {"D_act.turnoff"}},
   {"do", program = {{"proc_control"}}, opts = {env = E_count}, trace = T1, failure = false},
   {"lua", run = function(g)
     local max, n = -1, #init_nargs

@@ -8,6 +8,8 @@
 --  * §6: a call's number of arguments must equal the parameters' (static, naming the call's
 --    place program[1]).
 --  * §4/§7: an atom {F, {t1..tk}} must have k = F's arity; {F} only for arity 0.
+--  * §10: has_fval's atom is {F, {t1..tk}}: a non-table atom or argument list, a keyword or a
+--    number as F are errors; holds(nil) is no formula.
 --  * §10/rule 24: holds and has_fval check their own formula/atom the same way.
 require "golog"
 
@@ -48,5 +50,10 @@ return {
   {"has_fval", atom = {"e", {nil, nil, 3}}, error = {}},
   {"has_fval", atom = {"f", {nil}}, value = {{1}}},
   {"do", program = {{"?", {"f", 1}}}, error = {"program[1][2]"}},
+  {"has_fval", atom = {"f", 5}, error = {}},
+  {"has_fval", atom = "f", error = {}},
+  {"has_fval", atom = {"and", {}}, error = {}},
+  {"has_fval", atom = {5, {nil}}, error = {}},
+  {"holds", formula = nil, error = {}},
   {"do", program = {{"?", {5, {1}}}}, error = {"program[1]"}},
 }

@@ -8,6 +8,8 @@
 --    path names the statement (program[2] when it is the second) or the formula
 --    (program[1][2] inside the first statement's test). Paths below are checked as
 --    prefixes, which a more precise path also contains.
+--  * Rule 2: a nil among a list's elements 1..n is an error (a hole in a # statement, a
+--    program, an and; these constructors have raw length 4, 3, 4 on every supported host).
 --  * §8 row 1: an action's argument list must be a table (5, "x" are shape errors).
 --  * Item 9: a statement starting with a number or boolean: "statement must start with a
 --    name". Item 8 / rule 10: a string, number or nil is not a formula or list.
@@ -65,6 +67,9 @@ return {
   {"do", program = {{"?", {"all", {"X"}, {"and", {"c", {"X"}}, true}}}}, error = {"program[1][2]"}},
   {"do", program = {{"?", false}, {"?"}}, error = {"program[2]"}},
   {"do", program = {{"#", {"a"}, {"while"}}}, error = {"program[1][3]"}},
+  {"do", program = {{"#", {"a"}, nil, {"a"}}}, error = {"program[1]"}},
+  {"do", program = {{"a"}, nil, {"a"}}, error = {}},
+  {"do", program = {{"?", {"and", true, nil, true}}}, error = {"program[1][2]"}},
   {"do", program = 5, error = {}},
   {"do", program = "a", error = {}},
   {"do", program = nil, error = {}},

@@ -8,6 +8,10 @@
 --    branch, in the untaken if branch, in the body of a while whose condition is false, in
 --    a star body (zero iterations suffice), and in a part of a formula that laziness would
 --    never evaluate (the `or`'s second part after true).
+--  * Rule 24 / COMPATIBILITY item 19: holds and has_fval check only opts, s (with the
+--    declarations of the actions it names) and the fluents their formula names: a broken
+--    procedure or an action without Poss that they do not name does not make them fail; an s
+--    naming that action does. Do checks every declaration.
 --  * Contrast (rule 20): the same positions with a dynamic error do not raise (laziness.lua).
 require "golog"
 
@@ -29,6 +33,8 @@ local function with_proc(body, params)
     proc_unused = {name = "unused", params or {}, body}}, {__index = _G})
 end
 
+local no_poss = setmetatable({act = {name = "act"}}, {__index = _G})
+
 return {
   {"do", program = {}, opts = {env = with_proc({{"a"}})}, trace = "", failure = false},
   {"do", program = {}, opts = {env = with_proc({{"nosuch_u"}})}, error = {"nosuch_u"}},
@@ -38,6 +44,11 @@ return {
   {"do", program = {}, opts = {env = with_proc({{"act", {{}}}})}, error = {}},
   {"do", program = {}, opts = {env = with_proc({{"?"}})}, error = {}},
   {"holds", formula = true, opts = {env = with_proc({{"nosuch_u"}})}, value = true},
+  {"holds", formula = {"p"}, opts = {env = no_poss}, value = true},
+  {"has_fval", atom = {"f", {nil}}, opts = {env = no_poss}, value = {{1}}},
+  {"holds", formula = {"p"}, s = {{"a"}}, opts = {env = no_poss}, value = true},
+  {"holds", formula = {"p"}, s = {{"act", {1}}}, opts = {env = no_poss}, error = {"D_act.act"}},
+  {"do", program = {}, opts = {env = no_poss}, error = {"D_act.act"}},
   {"do", program = {{"?", false}, {"nosuch1"}}, error = {"nosuch1"}},
   {"do", program = {{"#", {"a"}, {"nosuch2"}}}, error = {"nosuch2"}},
   {"do", program = {{"if", true, {"a"}, {"nosuch3"}}}, error = {"nosuch3"}},

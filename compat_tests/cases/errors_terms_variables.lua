@@ -8,6 +8,7 @@
 --    need all their variables bound (outer ones included). A some/all/pi whose formula does
 --    not bind all its variables is a static error naming the variable (distinct names such
 --    as Zq make the check meaningful).
+--    Or parts binding different variables (X only vs X and Y; X vs none) are errors.
 --  * Rule 19: pi's leading statement must be a test (an action or a procedure call first is
 --    an error) whose formulas bind every pi variable.
 require "golog"
@@ -57,6 +58,8 @@ return {
   {"do", program = {{"pi", {"X"}, {{"proc_one", {1}}, {"?", {"c", {"X"}}}}}}, error = {"program[1]"}},
   {"do", program = {{"pi", {"X"}, {}}}, error = {"program[1]"}},
   {"do", program = {{"pi", {"X"}, {{"if", {"c", {"X"}}, {"a"}}}}}, error = {"program[1]"}},
+  {"do", program = {{"?", {"some", {"Zm", "Zk"}, {"or", {"c", {"Zm"}}, {"e", {"Zm", "Zk"}}}}}}, error = {}},
+  {"do", program = {{"pi", {"Zg"}, {{"?", {"or", {"c", {"Zg"}}, {"f", {1}}}}, {"act", {"Zg"}}}}}, error = {}},
   -- the good forms of the same shapes
   {"do", program = {{"?", {"some", {"Zq"}, {"and", {"f", {"Zq"}}, {"=", "Zq", 1}}}}}, trace = "", failure = false},
   {"do", program = {{"?", {"some", {"Zo"}, {"or", {"c", {"Zo"}}, {"f", {"Zo"}}}}}}, trace = "", failure = false},

@@ -2,6 +2,7 @@
 -- Why:
 --  * Set{v1, ...} is {[v1] = true, ...}; it reads its argument as a list (rule 2: other keys
 --    ignored).
+--  * COMPATIBILITY item 20: Set elements may be any value but nil and NaN; NaN is an error.
 --  * Retract(v, list) removes in place every element equal to v, keeping the order, and
 --    returns list itself; nil or false gives a new empty table.
 --  * Rule 30 equality: equal non-tables ("3" ~= 3, 3 == 3.0); tables of equal raw length
@@ -19,6 +20,8 @@ return {
   {"lua", run = function(g) return g.Set{} end, value = {}},
   {"lua", run = function(g) return g.Set{"a", extra = "b"} end, value = {a = true}},
   {"lua", run = function(g) return g.Set{1, "1"} end, value = {[1] = true, ["1"] = true}},
+  {"lua", run = function(g) return g.Set{true, 1.5} end, value = {[true] = true, [1.5] = true}},
+  {"lua", run = function(g) return g.Set{0 / 0} end, error = {}},
   {"lua", run = function(g)
     local l = {1, 3, 2, 3}
     local r = g.Retract(3, l)

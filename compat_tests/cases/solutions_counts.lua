@@ -4,6 +4,10 @@
 --    part's witnesses in turn (rule 17): c(X) or c(X) gives x, y, x, y -> 4 executions;
 --    the same under a some condition of if; a plain test with the same or succeeds once
 --    (§13.10) -> 1; {# a a} -> 2.
+--  * Rule 17: inside an enumeration, or yields each part's witnesses in turn, a part with no
+--    unbound variable at most one: (c(X) and (true or true)) gives each X twice (4), also
+--    in the list form with a 3-part or whose third part is false; a nested some or a not
+--    succeeds at most once: 2.
 --  * 0 executions: ?false, {"#"}, an impossible action.
 --  * The first execution is what Do returns; solutions starts from the given s.
 --  * Rule 28: after nil the iterator keeps returning nil; after an error it returns nil
@@ -30,6 +34,14 @@ return {
   {"solutions", program = {{"if", {"some", {"X"}, {"or", {"c", {"X"}}, {"c", {"X"}}}}, {"act", {"X"}}}},
     count = 4, traces = {"act(x)", "act(y)", "act(x)", "act(y)"}},
   {"solutions", program = {{"?", {"or", {"c", {"x"}}, {"c", {"x"}}}}, {"open"}}, count = 1, traces = {"open"}},
+  {"solutions", program = {{"pi", {"X"}, {{"?", {"and", {"c", {"X"}}, {"or", true, true}}}, {"act", {"X"}}}}},
+    count = 4, traces = {"act(x)", "act(x)", "act(y)", "act(y)"}},
+  {"solutions", program = {{"pi", {"X"}, {{"?", {{"c", {"X"}}, {"or", {"c", {"x"}}, {"c", {"y"}}, false}}}, {"act", {"X"}}}}},
+    count = 4, traces = {"act(x)", "act(x)", "act(y)", "act(y)"}},
+  {"solutions", program = {{"pi", {"X"}, {{"?", {"and", {"c", {"X"}}, {"some", {"Y"}, {"c", {"Y"}}}}}, {"act", {"X"}}}}},
+    count = 2, traces = {"act(x)", "act(y)"}},
+  {"solutions", program = {{"pi", {"X"}, {{"?", {"and", {"c", {"X"}}, {"not", {"not", {"or", true, true}}}}}, {"act", {"X"}}}}},
+    count = 2},
   {"solutions", program = {{"?", {"some", {"X"}, {"or", {"c", {"X"}}, {"c", {"X"}}}}}, {"open"}}, count = 1},
   {"solutions", program = {{"#", {"open"}, {"open"}}}, count = 2, traces = {"open", "open"}},
   {"solutions", program = {{"?", false}}, count = 0},

@@ -4,6 +4,8 @@
 --    then the situation grows (trace notation, COMPATIBILITY item 15); a sequence runs in
 --    order; Poss false fails the program and Do returns the longest situation reached
 --    (§9): "a" for {a, never, b}.
+--  * §5: an action's arity is the number of arguments in the statement that performs it, so
+--    act with 1, 2 and 0 arguments in one program is legal.
 --  * §8: a single statement is accepted as the program; {} succeeds at once.
 --  * §6 / §8 row 2: {P} and {P, {}} call a procedure; arguments are bound to the parameters
 --    in order (act(Y, X) with X=1, Y=2 gives act(2,1)); a body may be a single statement
@@ -67,4 +69,6 @@ return {
   {"do", program = {{"proc_T"}}, trace = "a", failure = false},
   {"do", program = {{"other_label"}}, error = {"other_label"}},
   {"do", program = {{"proc_P"}, {"proc_S", {"s"}}, {"proc_P"}}, trace = "a b act(s) a b", failure = false},
+  {"do", program = {{"act", {1}}, {"act", {1, 2}}, {"act"}}, trace = "act(1) act(1,2) act", failure = false,
+    situation = {{"act", {1}}, {"act", {1, 2}}, {"act", {}}}},
 }

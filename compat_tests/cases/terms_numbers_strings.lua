@@ -7,6 +7,8 @@
 --    has_fval results (checked with math.type where it exists; the driver's deep comparison
 --    also tells 3.0 from 3 on Lua 5.3+). On Lua 5.1/LuaJIT there is one number type and the
 --    lua checks return the expected string unconditionally.
+--  * Rule 14: exact comparison as the host does (2^53 + 1 vs 2^53: different on 5.4, equal
+--    doubles on 5.1/LuaJIT; the expected value is the host's own comparison).
 --  * Matching 3 against a stored 3.0 succeeds (equal values), and the value returned is
 --    the stored one.
 --  * Trace notation (item 15): numbers and booleans with tostring, strings as they are, so
@@ -22,6 +24,16 @@ flt = {name = "flt", arity = 1, initially = {{3.0}}}
 bool = {name = "bool", arity = 1, initially = {{true}}}
 mixed = {name = "mixed", arity = 2, initially = {{1, "1"}, {"1", 1}, {false, 0}}}
 act = {name = "act", Poss = function() return true end}
+
+-- Rule 14: "as the host Lua does": 2^53 + 1 and 2^53 are different numbers on Lua 5.4
+-- (integer vs float, compared exactly) and the same double on Lua 5.1/LuaJIT. The expected
+-- values are the host's own == and <.
+local big_int = 9007199254740993
+local big_float = 2 ^ 53
+local host_equal = big_int == big_float
+local host_less = big_float < big_int
+D_fluents.big = true
+big = {name = "big", arity = 1, initially = {{big_int}}}
 
 local function subtype(x)
   if math.type then return math.type(x) end
@@ -73,4 +85,8 @@ return {
     return math.type and math.type(s2[1][2][1]) or "integer"
   end, value = "integer"},
   {"do", program = {{"?", {"some", {"X"}, {"and", {"flt", {"X"}}, {"=", "X", 3}}}}}, trace = "", failure = false},
+  {"holds", formula = {"=", big_int, big_float}, value = host_equal},
+  {"holds", formula = {"big", {big_float}}, value = host_equal},
+  {"holds", formula = {"big", {big_int}}, value = true},
+  {"holds", formula = {"<", big_float, big_int}, value = host_less},
 }

@@ -1,0 +1,154 @@
+//! Differential property tests: the reference and the native backend give the same results.
+//!
+//! In: random domains and programs (tests/differential/domain_gen.rs), written as Lua source
+//! in the paper's format. Each case runs in one fresh embedded Lua state holding both
+//! backends: `Do` from three situations, the first executions of `golog.solutions`, `holds`
+//! on random formulas and `has_fval` on random atoms, each on the reference and on native
+//! (tests/differential/harness.lua). Out: a failure when any pair of outcomes differs (the
+//! situation and flag compared deeply, with exact number subtypes), when an error is not a
+//! `golog:` string, or when an input was modified. A failing case is shrunk and printed as a
+//! runnable domain file.
+//!
+//! The number of cases is `PROPTEST_CASES` (default 1500, a few minutes in CI);
+//! `PROPTEST_CASES=100000 cargo test --release --test differential` runs a long campaign.
+
+#[path = "differential/domain_gen.rs"]
+mod domain_gen;
+
+use std::cell::Cell;
+
+use mlua::{Lua, Table};
+use proptest::collection::vec;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError, TestRunner};
+
+const REFERENCE_SOURCE: &str = include_str!("../lua/golog.lua");
+const HARNESS_SOURCE: &str = include_str!("differential/harness.lua");
+const DEFAULT_CASES: u32 = 1500;
+/// How many executions of `golog.solutions` each case compares.
+const N_SOLUTIONS: u32 = 4;
+
+fn case_count() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(DEFAULT_CASES)
+}
+
+/// One compared call: its label and the two outcomes.
+struct Row {
+    label: String,
+    reference: String,
+    native: String,
+    reference_detail: String,
+    native_detail: String,
+}
+
+/// Runs a generated domain file on both backends; returns every compared call.
+fn run_both(source: &str) -> mlua::Result<Vec<Row>> {
+    let lua = Lua::new();
+    let native = golog::register(&lua)?;
+    let reference: Table = lua
+        .load(REFERENCE_SOURCE)
+        .set_name("@lua/golog.lua")
+        .call(())?;
+    lua.load(source).set_name("=generated domain").exec()?;
+    let rows: Table = lua
+        .load(HARNESS_SOURCE)
+        .set_name("@tests/differential/harness.lua")
+        .call((reference, native, N_SOLUTIONS))?;
+    let mut result = Vec::new();
+    for row in rows.sequence_values::<Table>() {
+        let row = row?;
+        result.push(Row {
+            label: row.get(1)?,
+            reference: row.get(2)?,
+            native: row.get(3)?,
+            reference_detail: row.get(4)?,
+            native_detail: row.get(5)?,
+        });
+    }
+    Ok(result)
+}
+
+/// Counts, across the run, how many `Do` calls succeeded on both backends, so that a
+/// generator that only ever produced errors would be noticed.
+struct Coverage {
+    do_calls: Cell<u64>,
+    do_ok: Cell<u64>,
+}
+
+fn check_case(choices: &[u16], coverage: &Coverage) -> Result<(), TestCaseError> {
+    let mut chooser = domain_gen::Chooser::new(choices);
+    let source = format!("require \"golog\"\n{}", domain_gen::generate(&mut chooser));
+    if let Ok(dir) = std::env::var("GOLOG_DIFF_DUMP") {
+        // For debugging the generator: every case as a file, newest last.
+        let n = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
+        let _ = std::fs::write(format!("{dir}/case-{n:06}.lua"), &source);
+    }
+    let rows = run_both(&source).map_err(|e| {
+        TestCaseError::fail(format!("the harness failed: {e}\n--- domain ---\n{source}"))
+    })?;
+    for row in &rows {
+        if row.label.starts_with("Do(") {
+            coverage.do_calls.set(coverage.do_calls.get() + 1);
+            if row.reference.starts_with("ok ") && row.native.starts_with("ok ") {
+                coverage.do_ok.set(coverage.do_ok.get() + 1);
+            }
+        }
+        let inconclusive = row.reference == "INCONCLUSIVE";
+        let bad = row.reference.starts_with("BAD") || row.native.starts_with("BAD");
+        if bad || (!inconclusive && row.reference != row.native) {
+            return Err(TestCaseError::fail(format!(
+                "{}\n  reference: {} {}\n  native:    {} {}\n--- domain (runnable) ---\n{source}",
+                row.label, row.reference, row.reference_detail, row.native, row.native_detail
+            )));
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn reference_and_native_agree_on_random_domains() {
+    let config = Config {
+        cases: case_count(),
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let mut runner = TestRunner::new(config);
+    let coverage = Coverage {
+        do_calls: Cell::new(0),
+        do_ok: Cell::new(0),
+    };
+    let result = runner.run(&vec(any::<u16>(), 0..500), |choices| {
+        check_case(&choices, &coverage)
+    });
+    if let Err(error) = result {
+        panic!("{error}");
+    }
+    let (calls, ok) = (coverage.do_calls.get(), coverage.do_ok.get());
+    println!("differential: {calls} Do calls compared, {ok} succeeded on both backends");
+    assert!(
+        calls > 0 && ok * 5 >= calls,
+        "the generator is degenerate: only {ok} of {calls} Do calls succeeded"
+    );
+}
+
+/// The generator itself: the same choices give the same domain, and the empty choice
+/// sequence gives the simplest one, which both backends accept.
+#[test]
+fn generator_is_deterministic_and_shrinks_to_a_valid_case() {
+    let choices: Vec<u16> = (0..300).map(|i| (i * 7919 % 65521) as u16).collect();
+    let first = domain_gen::generate(&mut domain_gen::Chooser::new(&choices));
+    let second = domain_gen::generate(&mut domain_gen::Chooser::new(&choices));
+    assert_eq!(first, second);
+    let simplest = domain_gen::generate(&mut domain_gen::Chooser::new(&[]));
+    let rows = run_both(&format!("require \"golog\"\n{simplest}")).expect("harness runs");
+    let do_row = rows.iter().find(|r| r.label.starts_with("Do(")).expect("a Do row");
+    assert!(
+        do_row.reference.starts_with("ok ") && do_row.reference == do_row.native,
+        "simplest case: {} vs {}\n{simplest}",
+        do_row.reference,
+        do_row.native
+    );
+}

@@ -1,0 +1,110 @@
+-- Runs one generated case (tests/differential/domain_gen.rs) on two backends in this Lua
+-- state and returns their outcomes side by side: { {label, ref, native, ref_detail,
+-- native_detail}, ... }. An outcome is "ok <canonical result>", "error" (a golog: error,
+-- whatever its text), "INCONCLUSIVE" (the reference ran out of host stack, SPEC §15 rule 29),
+-- or a "BAD ..." string (a malformed error value, or a modified input).
+local REF, NATIVE, N_SOLUTIONS = ...
+local math_type = math.type
+
+local function sorted_keys(t)
+  local keys = {}
+  for k in next, t do keys[#keys + 1] = k end
+  table.sort(keys, function(a, b)
+    local ta, tb = type(a), type(b)
+    if ta ~= tb then return ta < tb end
+    if ta == "number" or ta == "string" then return a < b end
+    return tostring(a) < tostring(b)
+  end)
+  return keys
+end
+
+-- A canonical text for a value: types exact (3 and 3.0 differ on Lua 5.3+), every key of a
+-- table, raw, in a fixed order.
+local function canon(v)
+  local t = type(v)
+  if t == "string" then return string.format("%q", v) end
+  if t == "number" then
+    return (math_type and math_type(v) or "number") .. ":" .. string.format("%.17g", v)
+  end
+  if t ~= "table" then return tostring(v) end
+  local parts = {}
+  for _, k in ipairs(sorted_keys(v)) do parts[#parts + 1] = canon(k) .. "=" .. canon(rawget(v, k)) end
+  return "{" .. table.concat(parts, ",") .. "}"
+end
+
+local function error_outcome(message)
+  if type(message) ~= "string" then return "BAD error value of type " .. type(message), "" end
+  if not (message:find("^golog: ") or message:find("^[^\n]*:%d+: golog: ")) then
+    return "BAD error message", message
+  end
+  if message:find("host stack exhausted", 1, true) then return "INCONCLUSIVE", message end
+  return "error", message
+end
+
+local function call(f, ...)
+  local results = { pcall(f, ...) }
+  if not results[1] then return error_outcome(results[2]) end
+  return "ok " .. canon(results[2]) .. " " .. canon(results[3]), ""
+end
+
+local function use(backend)
+  Do, holds, has_fval = backend.Do, backend.holds, backend.has_fval
+  Set, Retract, Member = backend.Set, backend.Retract, backend.Member
+end
+
+local results = {}
+
+-- Runs `check(backend)` on both and records the outcomes; the inputs must be unchanged.
+local function both(label, inputs, check)
+  local before = canon(inputs)
+  local outcome = {}
+  for i, backend in ipairs({ REF, NATIVE }) do
+    use(backend)
+    local o, detail = check(backend)
+    if canon(inputs) ~= before then o, detail = "BAD modified input", "" end
+    outcome[i], outcome[i + 2] = o, detail
+  end
+  results[#results + 1] = { label, outcome[1], outcome[2], outcome[3], outcome[4] }
+end
+
+local situations = { CASE_S, CASE_SITUATIONS[1], CASE_SITUATIONS[2] }
+
+for i, s in ipairs(situations) do
+  both("Do(CASE_PROGRAM, situation " .. i .. ", CASE_OPTS)", { CASE_PROGRAM, s, CASE_OPTS },
+    function(b) return call(b.Do, CASE_PROGRAM, s, CASE_OPTS) end)
+end
+
+both("golog.solutions(CASE_PROGRAM, CASE_S, CASE_OPTS), first " .. N_SOLUTIONS,
+  { CASE_PROGRAM, CASE_S, CASE_OPTS }, function(b)
+    local ok, iterator = pcall(b.solutions, CASE_PROGRAM, CASE_S, CASE_OPTS)
+    if not ok then return error_outcome(iterator) end
+    local seen = {}
+    for _ = 1, N_SOLUTIONS do
+      local ok_step, s2 = pcall(iterator)
+      if not ok_step then
+        local o, detail = error_outcome(s2)
+        seen[#seen + 1] = o
+        return table.concat(seen, " | "), detail
+      end
+      seen[#seen + 1] = canon(s2)
+      if s2 == nil then break end
+    end
+    return table.concat(seen, " | "), ""
+  end)
+
+for i, f in ipairs(CASE_FORMULAS) do
+  for j, s in ipairs(situations) do
+    both("holds(CASE_FORMULAS[" .. i .. "], situation " .. j .. ")", { f, s },
+      function(b) return call(b.holds, f, s) end)
+  end
+end
+
+for i, atom in ipairs(CASE_ATOMS) do
+  for j, s in ipairs(situations) do
+    both("has_fval(CASE_ATOMS[" .. i .. "], situation " .. j .. ")", { atom, s },
+      function(b) return call(b.has_fval, atom, s) end)
+  end
+end
+
+use(REF)
+return results
