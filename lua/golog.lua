@@ -941,7 +941,8 @@ function Lowerer:formula(x, context, path, depth)
     local decl = domain_fluent(self.domain, head)
     if not decl then
       local kind = kind_of(self.domain, head)
-      local why = kind and ("a " .. (kind == "proc" and "procedure" or kind) .. ", not a fluent")
+      local article = { proc = "a procedure", action = "an action" }
+      local why = kind and ((article[kind] or ("a " .. kind)) .. ", not a fluent")
         or "not in D_fluents"
       raise_at(path, "unknown formula '%s' (%s)", head, why)
     end

@@ -94,10 +94,24 @@ fn run_corpus(lua: &Lua, impl_name: &str) -> (u64, u64) {
 }
 
 #[test]
-fn compat_reference_lua54() -> mlua::Result<()> {
+fn compat_reference_embedded() -> mlua::Result<()> {
     let lua = Lua::new();
     prepare(&lua)?;
     let (passed, failed) = run_corpus(&lua, "reference");
+    assert_eq!(failed, 0);
+    assert!(passed >= 1, "the corpus ran no checks");
+    Ok(())
+}
+
+/// The same corpus on the native backend: registered in `package.loaded.golog` before the
+/// driver's `require "golog"`, which then finds it (impl "native" makes the driver check
+/// `golog.backend`).
+#[test]
+fn compat_native_embedded() -> mlua::Result<()> {
+    let lua = Lua::new();
+    prepare(&lua)?;
+    golog::register(&lua)?;
+    let (passed, failed) = run_corpus(&lua, "native");
     assert_eq!(failed, 0);
     assert!(passed >= 1, "the corpus ran no checks");
     Ok(())

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Builds the loadable module golog.so for one stock Lua host and checks that it loads.
+#
+# In: HOST, one of lua51, lua54, luajit. Out: target/modules/HOST/golog.so (stripped), built
+# with `--no-default-features --features HOST,module` in its own target dir
+# (target/module-build/HOST) so the hosts do not rebuild each other's artifacts.
+set -euo pipefail
+
+host="${1:-}"
+case "$host" in
+  lua51) interpreter=lua5.1 ;;
+  lua54) interpreter=lua5.4 ;;
+  luajit) interpreter=luajit ;;
+  *) echo "usage: $0 lua51|lua54|luajit" >&2; exit 2 ;;
+esac
+
+cd "$(dirname "$0")/.."
+target_dir="target/module-build/$host"
+cargo build --release --lib --no-default-features --features "$host,module" --target-dir "$target_dir"
+
+out="target/modules/$host"
+mkdir -p "$out"
+cp "$target_dir/release/libgolog.so" "$out/golog.so"
+strip "$out/golog.so"
+
+if command -v "$interpreter" >/dev/null; then
+  backend=$("$interpreter" -e "package.cpath='$out/?.so;'..package.cpath; local g = require 'golog'; io.write(g.backend)")
+  if [ "$backend" != "native" ]; then
+    echo "$interpreter loaded golog.so but backend is '$backend'" >&2
+    exit 1
+  fi
+  echo "$out/golog.so: $interpreter loads it (backend native)"
+else
+  echo "$out/golog.so built ($interpreter not installed, load not checked)"
+fi

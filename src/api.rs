@@ -1,0 +1,575 @@
+//! The Lua surface: `Do`, `solutions`, `holds`, `has_fval`, `Set`, `Retract`, `Member`.
+//!
+//! In: calls from Lua, with Lua values. Out: results as new Lua tables and values, or an
+//! error that reaches Lua as a plain string `golog: ...` with the caller's position (the
+//! Rust functions return `false, message` and a small Lua wrapper raises it with
+//! `error(msg, 2)`). `Set`, `Retract` and `Member` are written in Lua, in the same chunk: the
+//! domain's Lua code calls them element by element. Invariant: no Rust panic crosses into Lua (each entry point runs under
+//! `catch_unwind`), and no error leaves here as anything but a string.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::rc::Rc;
+
+use mlua::{Lua, MultiValue, Table, Value};
+
+use crate::error::{Error, Result};
+use crate::eval::{Limits, Machine};
+use crate::formula::{check, Ctx};
+use crate::lower::{describe, helper_env, read_opts, Lowerer};
+use crate::lua_host::{Active, LuaHost, Running, Shared};
+use crate::situation::{NodeId, ROOT};
+use crate::term::{Interner, Term};
+use crate::world::World;
+
+/// The Lua half of the module: wrappers that raise the Rust functions' errors at the
+/// caller's position, and the pcall helper through which axioms are called.
+const WRAPPERS: &str = r##"
+local raw = ...
+local error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable =
+  error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable
+local rawlen = rawlen or function(t) return #t end
+local function wrap1(f)
+  return function(...)
+    local ok, a = f(...)
+    if not ok then error(a, 2) end
+    return a
+  end
+end
+local M = {}
+M.Do = function(...)
+  local ok, a, b = raw.Do(...)
+  if not ok then error(a, 2) end
+  return a, b
+end
+M.solutions = function(...)
+  local ok, step = raw.solutions(...)
+  if not ok then error(step, 2) end
+  return function()
+    local ok2, s2 = step()
+    if not ok2 then error(s2, 2) end
+    return s2
+  end
+end
+M.holds = wrap1(raw.holds)
+M.has_fval = wrap1(raw.has_fval)
+
+-- Set, Retract, Member (SPEC §10, §15 rule 30) run in Lua: they are called from the
+-- domain's own Lua code, element by element, where a crossing into Rust would cost more
+-- than the work.
+local function describe(v)
+  if v ~= v then return "NaN" end
+  return type(v)
+end
+local function check_list(t, name)
+  local n = rawlen(t)
+  for i = 1, n do
+    if rawget(t, i) == nil then error("golog: " .. name .. "[" .. i .. "]: nil in a list", 3) end
+  end
+  return n
+end
+local function equal(a, b)
+  local ta, tb = type(a) == "table", type(b) == "table"
+  if not ta and not tb then return rawequal(a, b) end
+  if ta and tb then
+    local n = rawlen(a)
+    if rawlen(b) ~= n then return false end
+    for i = 1, n do
+      if not rawequal(rawget(a, i), rawget(b, i)) then return false end
+    end
+    return true
+  end
+  if ta then return rawlen(a) == 1 and rawequal(rawget(a, 1), b) end
+  return rawlen(b) == 1 and rawequal(rawget(b, 1), a)
+end
+function M.Set(list)
+  if type(list) ~= "table" then
+    error("golog: bad argument #1 to 'Set' (table expected, got " .. describe(list) .. ")", 2)
+  end
+  local n = check_list(list, "Set")
+  local set = {}
+  for i = 1, n do
+    local v = rawget(list, i)
+    if v ~= v then error("golog: Set[" .. i .. "]: NaN cannot be a set element", 2) end
+    set[v] = true
+  end
+  return set
+end
+function M.Retract(v, list)
+  if list == nil or list == false then return {} end
+  if type(list) ~= "table" then
+    error("golog: bad argument #2 to 'Retract' (table expected, got " .. describe(list) .. ")", 2)
+  end
+  local n = check_list(list, "Retract")
+  local kept = 0
+  -- x: the non-table that v is or holds alone; then an item equals v exactly when it is x
+  -- or a one-element table holding x (rule 30), and == on a non-table is raw.
+  local x, simple = v, type(v) ~= "table"
+  if not simple and rawlen(v) == 1 then
+    x = rawget(v, 1)
+    simple = type(x) ~= "table"
+  end
+  for i = 1, n do
+    local item = rawget(list, i)
+    local same
+    if not simple then
+      same = equal(item, v)
+    elseif type(item) == "table" then
+      same = rawlen(item) == 1 and rawget(item, 1) == x
+    else
+      same = item == x
+    end
+    if not same then
+      kept = kept + 1
+      rawset(list, kept, item)
+    end
+  end
+  for i = kept + 1, n do rawset(list, i, nil) end
+  return list
+end
+function M.Member(v, list)
+  if list == nil or list == false then return false end
+  if type(list) ~= "table" then
+    error("golog: bad argument #2 to 'Member' (table expected, got " .. describe(list) .. ")", 2)
+  end
+  local n = check_list(list, "Member")
+  for i = 1, n do
+    if equal(rawget(list, i), v) then return true end
+  end
+  return false
+end
+
+local helpers = {}
+-- Calls an axiom: true, result or false, message.
+function helpers.invoke(f, ...)
+  local ok, r = pcall(f, ...)
+  if ok then return true, r end
+  return false, tostring(r)
+end
+-- Appends to `acc` the tuples of `arity` terms given flat (prev, built in chunks).
+function helpers.build(acc, arity, ...)
+  local flat = { ... }
+  local n = rawlen(acc)
+  local count = select("#", ...)
+  for i = 1, count, arity do
+    local t = {}
+    for j = 0, arity - 1 do t[j + 1] = flat[i + j] end
+    n = n + 1
+    acc[n] = t
+  end
+  return acc
+end
+-- A value of arity >= 1 checked (SPEC §15 rule 21) and flattened: the flat list of its
+-- terms, or nil and what is wrong (code, index, index or length, type).
+function helpers.flatten(v, arity)
+  if v == nil or v == false then return {} end
+  if type(v) ~= "table" then return nil, "value", 0, 0, describe(v) end
+  local flat, n = {}, 0
+  for i = 1, rawlen(v) do
+    local t = rawget(v, i)
+    if type(t) ~= "table" then return nil, "tuple", i, 0, describe(t) end
+    -- Without a metatable, plain indexing and # are raw (and cheaper than the functions).
+    local plain = getmetatable(t) == nil
+    local len = plain and #t or rawlen(t)
+    if len ~= arity then return nil, "length", i, len, "" end
+    for j = 1, arity do
+      local x
+      if plain then x = t[j] else x = rawget(t, j) end
+      local tx = type(x)
+      if not (tx == "string" or tx == "boolean" or (tx == "number" and x == x)) then
+        return nil, "term", i, j, describe(x)
+      end
+      n = n + 1
+      flat[n] = x
+    end
+  end
+  return flat
+end
+return M, helpers
+"##;
+
+fn host(e: mlua::Error) -> Error {
+    Error::Host(e.to_string())
+}
+
+fn shared(lua: &Lua) -> Rc<Shared> {
+    if let Some(shared) = lua.app_data_ref::<Rc<Shared>>() {
+        return shared.clone();
+    }
+    let shared = Rc::new(Shared::default());
+    lua.set_app_data(shared.clone());
+    shared
+}
+
+fn arg(args: &MultiValue, i: usize) -> Value {
+    args.get(i).cloned().unwrap_or(Value::Nil)
+}
+
+/// Runs an entry point: `true, results...` or `false, message`, never a panic.
+fn entry(lua: &Lua, body: impl FnOnce() -> Result<Vec<Value>>) -> mlua::Result<MultiValue> {
+    let outcome = catch_unwind(AssertUnwindSafe(body));
+    let mut values = Vec::new();
+    match outcome {
+        Ok(Ok(results)) => {
+            values.push(Value::Boolean(true));
+            values.extend(results);
+        }
+        Ok(Err(error)) => {
+            values.push(Value::Boolean(false));
+            values.push(Value::String(lua.create_string(error.to_string())?));
+        }
+        Err(_) => {
+            values.push(Value::Boolean(false));
+            values.push(Value::String(
+                lua.create_string("golog: internal error: a Rust panic was caught")?,
+            ));
+        }
+    }
+    Ok(MultiValue::from_vec(values))
+}
+
+fn table_or_nil(v: &Value, n: usize, fname: &str) -> Result<()> {
+    match v {
+        Value::Nil | Value::Table(_) => Ok(()),
+        other => Err(Error::Argument(format!(
+            "bad argument #{n} to '{fname}' (table or nil expected, got {})",
+            describe(other)
+        ))),
+    }
+}
+
+/// A search ready to run: what `Do` and `solutions` share (SPEC §15 rule 28: everything is
+/// read when the call is made).
+struct Prepared {
+    machine: Machine,
+    host: Rc<LuaHost>,
+}
+
+fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
+    let shared = shared(lua);
+    if shared.axiom_depth.get() > 0 {
+        return Err(Error::InsideAxiom);
+    }
+    let program = arg(args, 0);
+    if !matches!(program, Value::Table(_)) {
+        return Err(Error::Argument(format!(
+            "bad argument #1 to '{fname}' (table expected, got {})",
+            describe(&program)
+        )));
+    }
+    let s = arg(args, 1);
+    table_or_nil(&s, 2, fname)?;
+    let opts = read_opts(lua, &arg(args, 2), fname, 3)?;
+    let axioms = lua.create_table().map_err(host)?;
+    let mut interner = Interner::default();
+    let mut lowerer = Lowerer::new(lua, opts.env.clone(), axioms.clone(), &mut interner, false);
+    let bodies = lowerer.read_domain()?;
+    let start = lowerer.read_situation(&s, "s")?;
+    let (root, frame_size) = lowerer.lower_all(&program, bodies)?;
+    let (program, domain) = lowerer.into_parts();
+    let world = Rc::new(World::new(Rc::new(domain), interner));
+    let start_node = grow(&world, start);
+    let host = Rc::new(LuaHost::new(lua, axioms, opts.env, true, shared)?);
+    let limits = Limits {
+        max_steps: opts.max_steps,
+        max_depth: opts.max_depth,
+    };
+    let machine = Machine::new(
+        Rc::new(program),
+        world,
+        root,
+        frame_size,
+        start_node,
+        limits,
+    );
+    Ok(Prepared { machine, host })
+}
+
+/// Adds the actions of a given situation to the world's tree; the node they reach.
+fn grow(world: &World, actions: Vec<(u32, Rc<[Term]>)>) -> NodeId {
+    let mut tree = world.tree.borrow_mut();
+    let mut node = ROOT;
+    for (action, args) in actions {
+        node = tree.child(node, action, args);
+    }
+    node
+}
+
+fn do_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
+    let Prepared { mut machine, host } = prepare(lua, args, "Do")?;
+    let shared = shared(lua);
+    let world = machine.world().clone();
+    let _running = Running::start(
+        &shared,
+        Active {
+            world: world.clone(),
+            host: host.clone(),
+        },
+    );
+    let (node, failure) = match machine.next_execution(&*host)? {
+        Some(node) => (node, false),
+        None => (machine.longest(), true),
+    };
+    let s2 = LuaHost::situation_table(lua, &world, node)?;
+    Ok(vec![Value::Table(s2), Value::Boolean(failure)])
+}
+
+fn solutions_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
+    let Prepared { machine, host } = prepare(lua, args, "solutions")?;
+    let state = std::cell::RefCell::new(Some(machine));
+    let step = lua
+        .create_function(move |lua, ()| {
+            entry(lua, || {
+                let shared = shared(lua);
+                if shared.axiom_depth.get() > 0 {
+                    return Err(Error::InsideAxiom);
+                }
+                let mut slot = state.try_borrow_mut().map_err(|_| Error::InsideAxiom)?;
+                let Some(machine) = slot.as_mut() else {
+                    return Ok(vec![Value::Nil]);
+                };
+                let world = machine.world().clone();
+                let result = {
+                    let _running = Running::start(
+                        &shared,
+                        Active {
+                            world: world.clone(),
+                            host: host.clone(),
+                        },
+                    );
+                    machine.next_execution(&*host)
+                };
+                match result {
+                    Ok(Some(node)) => Ok(vec![Value::Table(LuaHost::situation_table(
+                        lua, &world, node,
+                    )?)]),
+                    Ok(None) => {
+                        *slot = None;
+                        Ok(vec![Value::Nil])
+                    }
+                    Err(error) => {
+                        *slot = None;
+                        Err(error)
+                    }
+                }
+            })
+        })
+        .map_err(self::host)?;
+    Ok(vec![Value::Function(step)])
+}
+
+/// The env `holds`/`has_fval` resolve names in when `opts.env` does not say.
+fn default_env(lua: &Lua, shared: &Shared) -> Table {
+    shared
+        .axiom_envs
+        .borrow()
+        .last()
+        .cloned()
+        .flatten()
+        .unwrap_or_else(|| lua.globals())
+}
+
+/// A world for a helper call on a situation table that no running axiom was handed: the
+/// declarations are read as the formula or atom names them.
+struct Fresh {
+    axioms: Table,
+    env: Table,
+    interner: Interner,
+}
+
+fn fresh(lua: &Lua, env: Table) -> Result<Fresh> {
+    Ok(Fresh {
+        axioms: lua.create_table().map_err(host)?,
+        env,
+        interner: Interner::default(),
+    })
+}
+
+fn holds_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
+    let f = arg(args, 0);
+    if f.is_nil() {
+        return Err(Error::Argument(
+            "bad argument #1 to 'holds' (formula expected, got nil)".into(),
+        ));
+    }
+    let s = arg(args, 1);
+    table_or_nil(&s, 2, "holds")?;
+    let shared = shared(lua);
+    let env = helper_env(&arg(args, 2), "holds", default_env(lua, &shared))?;
+    if let Value::Table(t) = &s {
+        if let Some((active, node)) = shared.recognize(t) {
+            let world = &active.world;
+            let (program, formula, frame) = {
+                let mut interner = world.interner.borrow_mut();
+                let mut lowerer = Lowerer::fixed(lua, &world.domain, &mut interner);
+                let (formula, frame) = lowerer.condition_public(&f, "formula")?;
+                (lowerer.into_parts().0, formula, frame)
+            };
+            let ctx = Ctx {
+                program: &program,
+                world,
+                host: &*active.host,
+            };
+            return Ok(vec![Value::Boolean(check(
+                formula,
+                node,
+                &vec![None; frame],
+                ctx,
+            )?)]);
+        }
+    }
+    let Fresh {
+        axioms,
+        env,
+        mut interner,
+    } = fresh(lua, env)?;
+    let mut lowerer = Lowerer::new(lua, env.clone(), axioms.clone(), &mut interner, true);
+    let start = lowerer.read_situation(&s, "s")?;
+    let (formula, frame) = lowerer.condition_public(&f, "formula")?;
+    let (program, domain) = lowerer.into_parts();
+    let world = Rc::new(World::new(Rc::new(domain), interner));
+    let node = grow(&world, start);
+    let host = Rc::new(LuaHost::new(lua, axioms, env, false, shared.clone())?);
+    let _running = Running::start(
+        &shared,
+        Active {
+            world: world.clone(),
+            host: host.clone(),
+        },
+    );
+    let ctx = Ctx {
+        program: &program,
+        world: &world,
+        host: &*host,
+    };
+    Ok(vec![Value::Boolean(check(
+        formula,
+        node,
+        &vec![None; frame],
+        ctx,
+    )?)])
+}
+
+fn has_fval_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
+    let atom = match arg(args, 0) {
+        Value::Table(t) => t,
+        other => {
+            return Err(Error::Argument(format!(
+                "bad argument #1 to 'has_fval' (table expected, got {})",
+                describe(&other)
+            )))
+        }
+    };
+    let s = arg(args, 1);
+    table_or_nil(&s, 2, "has_fval")?;
+    let shared = shared(lua);
+    let env = helper_env(&arg(args, 2), "has_fval", default_env(lua, &shared))?;
+    if let Value::Table(t) = &s {
+        if let Some((active, node)) = shared.recognize(t) {
+            let world = &active.world;
+            let query = {
+                let mut interner = world.interner.borrow_mut();
+                let mut lowerer = Lowerer::fixed(lua, &world.domain, &mut interner);
+                lowerer.atom_query(&atom)?
+            };
+            return answer(lua, world, &active.host, node, query);
+        }
+    }
+    let Fresh {
+        axioms,
+        env,
+        mut interner,
+    } = fresh(lua, env)?;
+    let mut lowerer = Lowerer::new(lua, env.clone(), axioms.clone(), &mut interner, true);
+    let start = lowerer.read_situation(&s, "s")?;
+    let query = lowerer.atom_query(&atom)?;
+    let (_, domain) = lowerer.into_parts();
+    let world = Rc::new(World::new(Rc::new(domain), interner));
+    let node = grow(&world, start);
+    let host = Rc::new(LuaHost::new(lua, axioms, env, false, shared.clone())?);
+    let _running = Running::start(
+        &shared,
+        Active {
+            world: world.clone(),
+            host: host.clone(),
+        },
+    );
+    answer(lua, &world, &host, node, query)
+}
+
+/// `has_fval`'s result: a boolean when no argument is free, else the matching tuples.
+fn answer(
+    lua: &Lua,
+    world: &World,
+    host: &LuaHost,
+    node: NodeId,
+    query: (u32, Vec<Option<Term>>),
+) -> Result<Vec<Value>> {
+    let (fluent, args) = query;
+    if let Some(tuple) = args.iter().copied().collect::<Option<Vec<Term>>>() {
+        return Ok(vec![Value::Boolean(
+            world.fluents.contains(world, host, fluent, node, &tuple)?,
+        )]);
+    }
+    let tuples = world.fluents.tuples(world, host, fluent, node)?;
+    let matching: Vec<_> = tuples
+        .into_iter()
+        .filter(|t| {
+            args.iter()
+                .zip(t.iter())
+                .all(|(a, b)| a.is_none_or(|a| a == *b))
+        })
+        .collect();
+    if matching.is_empty() {
+        return Ok(vec![Value::Boolean(false)]);
+    }
+    let list = lua
+        .create_table_with_capacity(matching.len(), 0)
+        .map_err(self::host)?;
+    for (i, tuple) in matching.iter().enumerate() {
+        let t = lua
+            .create_table_with_capacity(tuple.len(), 0)
+            .map_err(self::host)?;
+        for (j, term) in tuple.iter().enumerate() {
+            t.raw_set(j + 1, LuaHost::term_value(lua, world, *term)?)
+                .map_err(self::host)?;
+        }
+        list.raw_set(i + 1, t).map_err(self::host)?;
+    }
+    Ok(vec![Value::Table(list)])
+}
+
+type Impl = fn(&Lua, &MultiValue) -> Result<Vec<Value>>;
+
+/// Builds the module table, sets `package.loaded.golog` and the paper's globals (SPEC §1,
+/// §15 rule 31), and returns the module.
+pub fn register(lua: &Lua) -> mlua::Result<Table> {
+    let raw = lua.create_table()?;
+    let functions: [(&str, Impl); 4] = [
+        ("Do", do_impl),
+        ("solutions", solutions_impl),
+        ("holds", holds_impl),
+        ("has_fval", has_fval_impl),
+    ];
+    for (name, implementation) in functions {
+        let function = lua.create_function(move |lua, args: MultiValue| {
+            entry(lua, || implementation(lua, &args))
+        })?;
+        raw.raw_set(name, function)?;
+    }
+    let (module, helpers): (Table, Table) = lua.load(WRAPPERS).set_name("=golog").call(raw)?;
+    lua.set_named_registry_value("golog.helpers", helpers)?;
+    module.raw_set("version", env!("CARGO_PKG_VERSION"))?;
+    module.raw_set("backend", "native")?;
+    let globals = lua.globals();
+    for name in ["Do", "holds", "has_fval", "Set", "Retract", "Member"] {
+        globals.raw_set(name, module.raw_get::<Value>(name)?)?;
+    }
+    let package: Value = globals.raw_get("package")?;
+    if let Value::Table(package) = package {
+        if let Value::Table(loaded) = package.raw_get::<Value>("loaded")? {
+            loaded.raw_set("golog", module.clone())?;
+        }
+    }
+    shared(lua);
+    Ok(module)
+}

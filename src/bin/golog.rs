@@ -1,0 +1,145 @@
+//! The command-line program: runs a domain file written the paper's way on the native
+//! backend (or on the embedded reference), and optionally a procedure of it.
+//!
+//! In: `golog FILE.lua [--backend native|reference] [--run NAME] [--all]`. Out: the trace of
+//! `Do({{NAME}}, {})` in the notation of COMPATIBILITY.md item 15, the failure flag and the
+//! time taken; with `--all`, the number of executions `golog.solutions` yields. Invariant:
+//! every error ends the program with a message on stderr and exit status 1.
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use mlua::{Lua, Table, Value};
+
+/// The pure-Lua reference, embedded so `--backend reference` needs no files.
+const REFERENCE: &str = include_str!("../../lua/golog.lua");
+
+/// Formats a situation table in the trace notation (COMPATIBILITY item 15).
+const TRACE: &str = r#"
+local s = ...
+local parts = {}
+for i = 1, #s do
+  local action, args = s[i][1], s[i][2] or {}
+  local shown = {}
+  for j = 1, #args do shown[j] = tostring(args[j]) end
+  parts[i] = #shown == 0 and tostring(action) or (tostring(action) .. "(" .. table.concat(shown, ",") .. ")")
+end
+return table.concat(parts, " ")
+"#;
+
+const USAGE: &str = "usage: golog FILE.lua [--backend native|reference] [--run NAME] [--all]";
+
+struct Args {
+    file: String,
+    reference: bool,
+    run: Option<String>,
+    all: bool,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut args = std::env::args().skip(1);
+    let (mut file, mut reference, mut run, mut all) = (None, false, None, false);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--backend" => match args.next().as_deref() {
+                Some("native") => reference = false,
+                Some("reference") => reference = true,
+                other => return Err(format!("unknown backend {other:?}\n{USAGE}")),
+            },
+            "--run" => run = Some(args.next().ok_or(USAGE)?),
+            "--all" => all = true,
+            "--help" | "-h" => return Err(USAGE.to_string()),
+            _ if arg.starts_with("--") => return Err(format!("unknown option {arg}\n{USAGE}")),
+            _ if file.is_none() => file = Some(arg),
+            _ => return Err(USAGE.to_string()),
+        }
+    }
+    let file = file.ok_or(USAGE)?;
+    if all && run.is_none() {
+        return Err(format!("--all needs --run NAME\n{USAGE}"));
+    }
+    Ok(Args {
+        file,
+        reference,
+        run,
+        all,
+    })
+}
+
+/// An mlua error as a one-line message: the Lua error's text, without mlua's wrapping and
+/// traceback.
+fn message(error: mlua::Error) -> String {
+    let text = match error {
+        mlua::Error::RuntimeError(text) => text,
+        mlua::Error::CallbackError { cause, .. } => return message((*cause).clone()),
+        other => other.to_string(),
+    };
+    text.split("\nstack traceback:")
+        .next()
+        .unwrap_or_default()
+        .to_string()
+}
+
+fn load_backend(lua: &Lua, reference: bool) -> mlua::Result<Table> {
+    if reference {
+        let module: Table = lua.load(REFERENCE).set_name("@lua/golog.lua").call(())?;
+        let loaded: Table = lua.globals().get::<Table>("package")?.get("loaded")?;
+        loaded.set("golog", module.clone())?;
+        Ok(module)
+    } else {
+        golog::register(lua)
+    }
+}
+
+fn run(args: &Args) -> Result<(), String> {
+    let lua = Lua::new();
+    let golog = load_backend(&lua, args.reference).map_err(message)?;
+    let source =
+        std::fs::read(&args.file).map_err(|e| format!("cannot read {}: {e}", args.file))?;
+    lua.load(source)
+        .set_name(format!("@{}", args.file))
+        .exec()
+        .map_err(message)?;
+    let Some(name) = &args.run else { return Ok(()) };
+    let program = lua.create_table().map_err(message)?;
+    let call = lua.create_table().map_err(message)?;
+    call.raw_set(1, name.as_str()).map_err(message)?;
+    program.raw_set(1, call).map_err(message)?;
+    let start = Instant::now();
+    if args.all {
+        let solutions: mlua::Function = golog.get("solutions").map_err(message)?;
+        let next: mlua::Function = solutions
+            .call((program, lua.create_table().map_err(message)?))
+            .map_err(message)?;
+        let mut count = 0u64;
+        while !matches!(next.call::<Value>(()).map_err(message)?, Value::Nil) {
+            count += 1;
+        }
+        println!("executions: {count}");
+    } else {
+        let do_fn: mlua::Function = golog.get("Do").map_err(message)?;
+        let (s2, failure): (Table, bool) = do_fn
+            .call((program, lua.create_table().map_err(message)?))
+            .map_err(message)?;
+        let trace: String = lua.load(TRACE).call(s2).map_err(message)?;
+        println!("{trace}");
+        println!("failure: {failure}");
+    }
+    println!("time: {:.3} ms", start.elapsed().as_secs_f64() * 1000.0);
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let result = parse_args().and_then(|args| run(&args));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) if message.starts_with("golog: ") => {
+            eprintln!("{message}");
+            ExitCode::FAILURE
+        }
+        Err(message) => {
+            eprintln!("golog: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,80 @@
+//! The domain as lowered from `D_fluents`, `D_act` and `D_proc`: what each name is.
+//!
+//! In: declarations checked by the lowering. Out: fluents with their arity and effect axioms,
+//! actions with their `Poss`, procedures with their frame and body. Axioms are referred to
+//! by index into the host's axiom table ([`AxiomId`]), never as Lua values. Invariant: ids
+//! are dense (`fluents[i]` is fluent `i`), names are unique across the three kinds, and
+//! `Action::effects` lists exactly the fluents with a function field named after the action.
+
+use ahash::AHashMap;
+
+use crate::ast::{ActionId, FluentId, ProcId, StmtId};
+use crate::error::Result;
+use crate::term::{StrId, Tuple};
+
+/// Index of an axiom function (or an `initially` value) in the host's axiom table.
+pub type AxiomId = u32;
+
+#[derive(Debug)]
+pub struct Fluent {
+    pub name: StrId,
+    pub arity: usize,
+    /// `initially`: a function to call, or a value to read.
+    pub initially: Initially,
+}
+
+#[derive(Debug, Clone)]
+pub enum Initially {
+    Function(AxiomId),
+    /// A value given directly, read when the domain was (its error, if any, is raised when
+    /// the value is first needed: SPEC §15 rule 20).
+    Value(Result<Vec<Tuple>>),
+}
+
+#[derive(Debug)]
+pub struct Action {
+    pub name: StrId,
+    pub poss: AxiomId,
+    /// The fluents this action changes, each with its effect axiom.
+    pub effects: Vec<(FluentId, AxiomId)>,
+}
+
+#[derive(Debug)]
+pub struct Proc {
+    pub name: StrId,
+    pub n_params: usize,
+    /// Slots in a frame of this procedure's body: parameters first, then bound variables.
+    pub frame_size: usize,
+    pub body: StmtId,
+}
+
+/// What a declared name denotes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Named {
+    Fluent(FluentId),
+    Action(ActionId),
+    Proc(ProcId),
+}
+
+#[derive(Default, Debug)]
+pub struct Domain {
+    pub fluents: Vec<Fluent>,
+    pub actions: Vec<Action>,
+    pub procs: Vec<Proc>,
+    pub names: AHashMap<StrId, Named>,
+}
+
+impl Domain {
+    pub fn lookup(&self, name: StrId) -> Option<Named> {
+        self.names.get(&name).copied()
+    }
+
+    /// The effect axiom of `action` on `fluent`, if it has one.
+    pub fn effect(&self, action: ActionId, fluent: FluentId) -> Option<AxiomId> {
+        self.actions[action as usize]
+            .effects
+            .iter()
+            .find(|(f, _)| *f == fluent)
+            .map(|(_, axiom)| *axiom)
+    }
+}

@@ -1,0 +1,170 @@
+//! The Rust API: a Lua state with golog registered, for robot programs written in Rust.
+//!
+//! In: domain files in the paper's format (Lua source) and programs (Lua table
+//! constructors, or a procedure's name). Out: [`Execution`]s, the actions of the situation
+//! `Do` returned and its failure flag, as plain Rust values. Invariant: this module is a thin
+//! layer over the Lua surface of [`crate::api`]; every result is what `Do` gives a Lua caller.
+//!
+//! ```
+//! let golog = golog::Golog::new()?;
+//! golog.load_domain_file("examples/elevator.lua")?;
+//! let execution = golog.run_procedure("proc_control")?;
+//! assert!(!execution.failure);
+//! assert_eq!(
+//!     execution.to_string(),
+//!     "down(3) turnoff(3) open close up(5) turnoff(5) open close down(0) open"
+//! );
+//! # Ok::<(), mlua::Error>(())
+//! ```
+
+use std::fmt;
+use std::path::Path;
+
+use mlua::{Lua, Table, Value};
+
+/// A Lua 5.x state with the native golog module loaded (`require "golog"` finds it, and the
+/// paper's globals are set).
+pub struct Golog {
+    lua: Lua,
+}
+
+/// An argument of an action, as the domain gave it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Arg {
+    Str(String),
+    Int(i64),
+    Num(f64),
+    Bool(bool),
+}
+
+/// One action of a situation: its name and arguments.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Action {
+    pub name: String,
+    pub args: Vec<Arg>,
+}
+
+/// What `Do` returned: the situation's actions, oldest first, and the failure flag (on
+/// failure, the longest situation the search reached).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Execution {
+    pub actions: Vec<Action>,
+    pub failure: bool,
+}
+
+impl Golog {
+    /// A new Lua state (the standard libraries) with golog registered.
+    pub fn new() -> mlua::Result<Golog> {
+        let lua = Lua::new();
+        crate::api::register(&lua)?;
+        Ok(Golog { lua })
+    }
+
+    /// The Lua state, to define a domain or call `Do` directly.
+    pub fn lua(&self) -> &Lua {
+        &self.lua
+    }
+
+    /// Runs a domain file (the paper's format: it declares `D_fluents`, `D_act`, `D_proc`
+    /// and their tables as globals).
+    pub fn load_domain_file(&self, path: impl AsRef<Path>) -> mlua::Result<()> {
+        let path = path.as_ref();
+        let source = std::fs::read_to_string(path).map_err(|e| {
+            mlua::Error::runtime(format!("golog: cannot read {}: {e}", path.display()))
+        })?;
+        self.load_domain(&source, &path.display().to_string())
+    }
+
+    /// Runs domain source text; `chunk_name` appears in error positions.
+    pub fn load_domain(&self, source: &str, chunk_name: &str) -> mlua::Result<()> {
+        self.lua
+            .load(source)
+            .set_name(format!("@{chunk_name}"))
+            .exec()
+    }
+
+    /// `Do(program)` from S0, the program given as a Lua expression, e.g.
+    /// `{{"proc_serve", {"3"}}}`.
+    pub fn run(&self, program: &str) -> mlua::Result<Execution> {
+        let program: Value = self
+            .lua
+            .load(format!("return {program}"))
+            .set_name("=program")
+            .eval()?;
+        self.run_value(program)
+    }
+
+    /// `Do({{name}})` from S0: runs the procedure (or action) `name`.
+    pub fn run_procedure(&self, name: &str) -> mlua::Result<Execution> {
+        let call = self.lua.create_table()?;
+        call.raw_set(1, name)?;
+        let program = self.lua.create_table()?;
+        program.raw_set(1, call)?;
+        self.run_value(Value::Table(program))
+    }
+
+    fn run_value(&self, program: Value) -> mlua::Result<Execution> {
+        let golog: Table = self
+            .lua
+            .globals()
+            .get::<Table>("package")?
+            .get::<Table>("loaded")?
+            .get("golog")?;
+        let do_function: mlua::Function = golog.get("Do")?;
+        let (situation, failure): (Table, bool) = do_function.call((program, Value::Nil))?;
+        let mut actions = Vec::new();
+        for action in situation.sequence_values::<Table>() {
+            let action = action?;
+            let name: String = action.raw_get(1)?;
+            let arg_table: Table = action.raw_get(2)?;
+            let mut args = Vec::new();
+            for value in arg_table.sequence_values::<Value>() {
+                args.push(match value? {
+                    Value::String(s) => Arg::Str(s.to_string_lossy()),
+                    Value::Integer(i) => Arg::Int(i),
+                    Value::Number(n) => Arg::Num(n),
+                    Value::Boolean(b) => Arg::Bool(b),
+                    other => {
+                        return Err(mlua::Error::runtime(format!(
+                            "golog: unexpected argument of type {} in a situation",
+                            other.type_name()
+                        )))
+                    }
+                });
+            }
+            actions.push(Action { name, args });
+        }
+        Ok(Execution { actions, failure })
+    }
+}
+
+impl fmt::Display for Arg {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Arg::Str(s) => write!(f, "{s}"),
+            Arg::Int(i) => write!(f, "{i}"),
+            Arg::Num(n) => write!(f, "{n:?}"),
+            Arg::Bool(b) => write!(f, "{b}"),
+        }
+    }
+}
+
+/// The trace notation (COMPATIBILITY.md): `name(a1,a2)`, or `name` without arguments.
+impl fmt::Display for Action {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.name)?;
+        if !self.args.is_empty() {
+            let args: Vec<String> = self.args.iter().map(ToString::to_string).collect();
+            write!(f, "({})", args.join(","))?;
+        }
+        Ok(())
+    }
+}
+
+/// The actions in the trace notation, separated by spaces.
+impl fmt::Display for Execution {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let actions: Vec<String> = self.actions.iter().map(ToString::to_string).collect();
+        write!(f, "{}", actions.join(" "))
+    }
+}

@@ -1,0 +1,436 @@
+//! The search: Vanilla Golog's clauses (paper §3.2) run depth-first, left to right, with an
+//! explicit continuation and choice-point stack (SPEC §8, §9, §15 rules 16-19, 25, 26).
+//!
+//! In: a lowered program, the world holding its domain and the start node, limits, and a
+//! [`Host`] for axiom calls. Out: each execution's final node in turn (the first is `Do`'s
+//! answer), or `None` when the search space is exhausted; the longest situation reached, for
+//! the failure diagnostic. Invariant: the evaluator never recurses on program size, nesting,
+//! procedure recursion or search depth; a failing step backtracks to the newest choice point,
+//! which restores the node, the call depth and the continuation it saved.
+
+use std::rc::Rc;
+
+use crate::ast::{Program, Stmt, StmtId};
+use crate::error::{Error, Result};
+use crate::formula::{check, Bindings, Ctx, Solver};
+use crate::situation::NodeId;
+use crate::term::Term;
+use crate::world::{Host, World};
+
+/// A frame's variable values, shared by every continuation that runs in it.
+pub type Env = Rc<[Option<Term>]>;
+
+/// What is left to do after the current step, as an immutable list shared by choice points.
+type Cont = Option<Rc<Frame>>;
+
+struct Frame {
+    item: Item,
+    next: Cont,
+}
+
+enum Item {
+    /// Run a statement (or a program).
+    Run(StmtId, Env),
+    /// Run the statements of a `Seq` from this index on.
+    SeqFrom(StmtId, usize, Env),
+    /// A procedure body completed: one call less is active.
+    Exit,
+    /// A `while`/`star` iteration ended: it fails unless an action was performed since.
+    Progress(NodeId),
+}
+
+/// Unlinks the rest of the list one frame at a time: a continuation may be 10^5 frames long
+/// (deep recursion), and the default recursive drop would overflow the Rust stack.
+impl Drop for Frame {
+    fn drop(&mut self) {
+        let mut next = self.next.take();
+        while let Some(frame) = next {
+            match Rc::try_unwrap(frame) {
+                Ok(mut frame) => next = frame.next.take(),
+                Err(_) => break,
+            }
+        }
+    }
+}
+
+fn cons(item: Item, next: Cont) -> Cont {
+    Some(Rc::new(Frame { item, next }))
+}
+
+enum Alternative {
+    /// The branches of a `#` from `next` on.
+    Branches { stmt: StmtId, next: usize, env: Env },
+    /// The next witness of a condition or `pi` test, then `then` in its bindings.
+    Witnesses { solver: Box<Solver>, then: StmtId },
+    /// One more `star` iteration: the saved continuation runs it.
+    Iterate,
+}
+
+struct Choice {
+    node: NodeId,
+    depth: u64,
+    cont: Cont,
+    alternative: Alternative,
+}
+
+/// The search limits of one call (SPEC §9 opts).
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    pub max_steps: Option<u64>,
+    pub max_depth: u64,
+}
+
+#[derive(PartialEq, Eq)]
+enum State {
+    Fresh,
+    Running,
+    Done,
+}
+
+/// A resumable depth-first search.
+pub struct Machine {
+    program: Rc<Program>,
+    world: Rc<World>,
+    limits: Limits,
+    cont: Cont,
+    node: NodeId,
+    depth: u64,
+    choices: Vec<Choice>,
+    steps: u64,
+    longest: NodeId,
+    state: State,
+}
+
+fn env_of(bindings: &Bindings) -> Env {
+    Rc::from(bindings.as_slice())
+}
+
+impl Machine {
+    /// A search of `root` (a statement of `program`, run in a frame of `frame_size` slots)
+    /// from `start`.
+    pub fn new(
+        program: Rc<Program>,
+        world: Rc<World>,
+        root: StmtId,
+        frame_size: usize,
+        start: NodeId,
+        limits: Limits,
+    ) -> Machine {
+        let env: Env = Rc::from(vec![None; frame_size]);
+        Machine {
+            program,
+            world,
+            limits,
+            cont: cons(Item::Run(root, env), None),
+            node: start,
+            depth: 0,
+            choices: Vec::new(),
+            steps: 0,
+            longest: start,
+            state: State::Fresh,
+        }
+    }
+
+    pub fn world(&self) -> &Rc<World> {
+        &self.world
+    }
+
+    /// The longest situation reached so far (the first reached among equally long ones).
+    pub fn longest(&self) -> NodeId {
+        self.longest
+    }
+
+    /// How many primitive action statements the search has reached (SPEC §15 rule 25).
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The next execution's final node, or `None` when there is none left. After an error or
+    /// `None`, every later call gives `None`.
+    pub fn next_execution(&mut self, host: &dyn Host) -> Result<Option<NodeId>> {
+        let result = self.search(host);
+        if !matches!(result, Ok(Some(_))) {
+            self.state = State::Done;
+        }
+        result
+    }
+
+    fn search(&mut self, host: &dyn Host) -> Result<Option<NodeId>> {
+        match self.state {
+            State::Done => return Ok(None),
+            State::Fresh => self.state = State::Running,
+            State::Running => {
+                if !self.backtrack(host)? {
+                    return Ok(None);
+                }
+            }
+        }
+        loop {
+            let Some(frame) = self.cont.take() else {
+                return Ok(Some(self.node));
+            };
+            self.cont = frame.next.clone();
+            let ok = match &frame.item {
+                Item::Run(stmt, env) => self.run(*stmt, env.clone(), host)?,
+                Item::SeqFrom(stmt, index, env) => {
+                    if let Stmt::Seq(items) = self.program.stmt(*stmt) {
+                        if index + 1 < items.len() {
+                            self.cont = cons(
+                                Item::SeqFrom(*stmt, index + 1, env.clone()),
+                                self.cont.take(),
+                            );
+                        }
+                        self.cont = cons(Item::Run(items[*index], env.clone()), self.cont.take());
+                    }
+                    true
+                }
+                Item::Exit => {
+                    self.depth -= 1;
+                    true
+                }
+                Item::Progress(start) => self.node != *start,
+            };
+            if !ok && !self.backtrack(host)? {
+                return Ok(None);
+            }
+        }
+    }
+
+    fn ctx<'a>(&'a self, host: &'a dyn Host) -> Ctx<'a> {
+        Ctx {
+            program: &self.program,
+            world: &self.world,
+            host,
+        }
+    }
+
+    fn push_choice(&mut self, cont: Cont, alternative: Alternative) {
+        self.choices.push(Choice {
+            node: self.node,
+            depth: self.depth,
+            cont,
+            alternative,
+        });
+    }
+
+    /// Resumes the newest choice point with an alternative left; false when none has.
+    fn backtrack(&mut self, host: &dyn Host) -> Result<bool> {
+        while let Some(mut choice) = self.choices.pop() {
+            self.node = choice.node;
+            self.depth = choice.depth;
+            match &mut choice.alternative {
+                Alternative::Branches { stmt, next, env } => {
+                    let Stmt::Choice(branches) = self.program.stmt(*stmt) else {
+                        continue;
+                    };
+                    let branch = branches[*next];
+                    let env = env.clone();
+                    *next += 1;
+                    let cont = choice.cont.clone();
+                    if *next < branches.len() {
+                        self.choices.push(choice);
+                    }
+                    self.cont = cons(Item::Run(branch, env), cont);
+                    return Ok(true);
+                }
+                Alternative::Witnesses { solver, then } => {
+                    let then = *then;
+                    if solver.next(self.ctx(host))? {
+                        let env = env_of(solver.bindings());
+                        self.cont = cons(Item::Run(then, env), choice.cont.clone());
+                        self.choices.push(choice);
+                        return Ok(true);
+                    }
+                }
+                Alternative::Iterate => {
+                    self.cont = choice.cont;
+                    return Ok(true);
+                }
+            }
+        }
+        Ok(false)
+    }
+
+    /// A solver for a binding condition: the frame with `vars` unbound.
+    fn solver(&self, formula: u32, env: &Env, vars: &[u16]) -> Solver {
+        let mut bindings: Bindings = env.to_vec();
+        for slot in vars {
+            bindings[*slot as usize] = None;
+        }
+        Solver::new(formula, self.node, bindings)
+    }
+
+    /// Runs one statement; the continuation after it is `self.cont`. False when it fails.
+    fn run(&mut self, mut stmt: StmtId, mut env: Env, host: &dyn Host) -> Result<bool> {
+        let program = self.program.clone();
+        loop {
+            match program.stmt(stmt) {
+                Stmt::Seq(items) => {
+                    let Some(first) = items.first() else {
+                        return Ok(true);
+                    };
+                    if items.len() > 1 {
+                        self.cont = cons(Item::SeqFrom(stmt, 1, env.clone()), self.cont.take());
+                    }
+                    stmt = *first;
+                }
+                Stmt::Action { action, args } => {
+                    self.steps += 1;
+                    if let Some(limit) = self.limits.max_steps {
+                        if self.steps > limit {
+                            return Err(Error::StepsExhausted {
+                                path: program.stmt_path(stmt).to_string(),
+                                limit,
+                            });
+                        }
+                    }
+                    let args: Rc<[Term]> = args.iter().map(|a| resolve(*a, &env)).collect();
+                    if !host.possible(&self.world, *action, &args, self.node)? {
+                        return Ok(false);
+                    }
+                    let mut tree = self.world.tree.borrow_mut();
+                    self.node = tree.child(self.node, *action, args);
+                    if tree.depth(self.node) > tree.depth(self.longest) {
+                        self.longest = self.node;
+                    }
+                    return Ok(true);
+                }
+                Stmt::Call { proc, args } => {
+                    if self.depth >= self.limits.max_depth {
+                        return Err(Error::DepthExceeded {
+                            path: program.stmt_path(stmt).to_string(),
+                            limit: self.limits.max_depth,
+                        });
+                    }
+                    let decl = &self.world.domain.procs[*proc as usize];
+                    let mut frame = vec![None; decl.frame_size];
+                    for (i, arg) in args.iter().enumerate() {
+                        frame[i] = Some(resolve(*arg, &env));
+                    }
+                    self.depth += 1;
+                    self.cont = cons(Item::Exit, self.cont.take());
+                    stmt = decl.body;
+                    env = Rc::from(frame);
+                }
+                Stmt::Test(formula) => {
+                    return check(*formula, self.node, &env.to_vec(), self.ctx(host));
+                }
+                Stmt::Choice(branches) => {
+                    let Some(first) = branches.first() else {
+                        return Ok(false);
+                    };
+                    if branches.len() > 1 {
+                        let cont = self.cont.clone();
+                        self.push_choice(
+                            cont,
+                            Alternative::Branches {
+                                stmt,
+                                next: 1,
+                                env: env.clone(),
+                            },
+                        );
+                    }
+                    stmt = *first;
+                }
+                Stmt::If {
+                    cond,
+                    then_branch,
+                    else_branch,
+                } => {
+                    let holds = match &cond.witnesses {
+                        Some(vars) => {
+                            let mut solver = self.solver(cond.formula, &env, vars);
+                            if solver.next(self.ctx(host))? {
+                                let witness = env_of(solver.bindings());
+                                let cont = self.cont.clone();
+                                self.push_choice(
+                                    cont,
+                                    Alternative::Witnesses {
+                                        solver: Box::new(solver),
+                                        then: *then_branch,
+                                    },
+                                );
+                                env = witness;
+                                true
+                            } else {
+                                false
+                            }
+                        }
+                        None => check(cond.formula, self.node, &env.to_vec(), self.ctx(host))?,
+                    };
+                    if holds {
+                        stmt = *then_branch;
+                    } else if let Some(else_branch) = else_branch {
+                        stmt = *else_branch;
+                    } else {
+                        return Ok(true);
+                    }
+                }
+                Stmt::While { cond, body } => {
+                    let again = cons(Item::Run(stmt, env.clone()), self.cont.take());
+                    let body_next = cons(Item::Progress(self.node), again.clone());
+                    match &cond.witnesses {
+                        Some(vars) => {
+                            let mut solver = self.solver(cond.formula, &env, vars);
+                            if !solver.next(self.ctx(host))? {
+                                self.cont = again.and_then(|frame| frame.next.clone());
+                                return Ok(true);
+                            }
+                            let witness = env_of(solver.bindings());
+                            self.push_choice(
+                                body_next.clone(),
+                                Alternative::Witnesses {
+                                    solver: Box::new(solver),
+                                    then: *body,
+                                },
+                            );
+                            env = witness;
+                        }
+                        None => {
+                            if !check(cond.formula, self.node, &env.to_vec(), self.ctx(host))? {
+                                self.cont = again.and_then(|frame| frame.next.clone());
+                                return Ok(true);
+                            }
+                        }
+                    }
+                    self.cont = body_next;
+                    stmt = *body;
+                }
+                Stmt::Star(body) => {
+                    let again = cons(Item::Run(stmt, env.clone()), self.cont.clone());
+                    let iterate = cons(
+                        Item::Run(*body, env.clone()),
+                        cons(Item::Progress(self.node), again),
+                    );
+                    self.push_choice(iterate, Alternative::Iterate);
+                    return Ok(true);
+                }
+                Stmt::Pi { vars, test, rest } => {
+                    let mut solver = self.solver(*test, &env, vars);
+                    if !solver.next(self.ctx(host))? {
+                        return Ok(false);
+                    }
+                    let witness = env_of(solver.bindings());
+                    let cont = self.cont.clone();
+                    self.push_choice(
+                        cont,
+                        Alternative::Witnesses {
+                            solver: Box::new(solver),
+                            then: *rest,
+                        },
+                    );
+                    env = witness;
+                    stmt = *rest;
+                }
+            }
+        }
+    }
+}
+
+fn resolve(operand: crate::ast::Operand, env: &Env) -> Term {
+    match operand {
+        crate::ast::Operand::Const(term) => term,
+        // The lowering guarantees that every variable in a statement is bound.
+        crate::ast::Operand::Var(slot) => env[slot as usize].unwrap_or(Term::Bool(false)),
+    }
+}

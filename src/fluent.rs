@@ -1,0 +1,389 @@
+//! Fluent values: ordered sets of tuples, progressed along the situation tree.
+//!
+//! In: queries "is this tuple in F's value at node n", "the next tuple after this one",
+//! "all tuples". Out: answers from a native value, computed when first needed (SPEC §15
+//! rule 20) from the parent's value through the action's effect axiom.
+//!
+//! Each fluent has one *cursor*: its value materialized at one node, as a doubly linked list
+//! of slots (the value's order) with a hash index (a ground atom is one lookup). Every node
+//! whose action has an effect on the fluent keeps an [`Edit`] against its parent's value:
+//! the slots it removed and the tuples it appended. Moving the cursor undoes edits up to the
+//! common ancestor and redoes them down to the target, so memory is the size of one value
+//! plus the size of the changes, and a run of n actions makes O(n) effect-axiom calls.
+//! Invariant: the state reached at a node is the same whatever path the cursor took (undo is
+//! the exact reverse of redo, and slot numbers are reassigned identically), so an
+//! enumeration suspended at a slot can resume there after the cursor moved away and back.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use ahash::{AHashMap, AHashSet};
+
+use crate::ast::FluentId;
+use crate::error::{Error, Result};
+use crate::situation::NodeId;
+use crate::term::{identical, Term, Tuple};
+use crate::world::{Host, World};
+
+/// Slot 0 is the sentinel of the list: `slots[0].next` is the first tuple.
+const SENTINEL: u32 = 0;
+
+#[derive(Clone)]
+struct Slot {
+    tuple: Tuple,
+    prev: u32,
+    next: u32,
+}
+
+/// A fluent's value at `node` (None: not computed at any node yet).
+struct Cursor {
+    node: Option<NodeId>,
+    slots: Vec<Slot>,
+    index: AHashMap<Tuple, u32>,
+}
+
+/// How an action changed a fluent's value: these slots were removed (in this order), then
+/// these tuples appended.
+struct Edit {
+    removed: Vec<(u32, Tuple)>,
+    appended: Vec<Tuple>,
+}
+
+impl Cursor {
+    fn new() -> Cursor {
+        Cursor {
+            node: None,
+            slots: vec![Slot {
+                tuple: Rc::from([]),
+                prev: SENTINEL,
+                next: SENTINEL,
+            }],
+            index: AHashMap::default(),
+        }
+    }
+
+    fn unlink(&mut self, slot: u32) {
+        let Slot { prev, next, .. } = self.slots[slot as usize];
+        self.slots[prev as usize].next = next;
+        self.slots[next as usize].prev = prev;
+    }
+
+    fn relink(&mut self, slot: u32) {
+        let Slot { prev, next, .. } = self.slots[slot as usize];
+        self.slots[prev as usize].next = slot;
+        self.slots[next as usize].prev = slot;
+    }
+
+    fn append(&mut self, tuple: Tuple) {
+        let slot = self.slots.len() as u32;
+        let last = self.slots[SENTINEL as usize].prev;
+        self.slots.push(Slot {
+            tuple: tuple.clone(),
+            prev: last,
+            next: SENTINEL,
+        });
+        self.relink(slot);
+        self.index.insert(tuple, slot);
+    }
+
+    fn redo(&mut self, edit: &Edit) {
+        for (slot, tuple) in &edit.removed {
+            self.unlink(*slot);
+            self.index.remove(tuple);
+        }
+        for tuple in &edit.appended {
+            self.append(tuple.clone());
+        }
+    }
+
+    fn undo(&mut self, edit: &Edit) {
+        for tuple in edit.appended.iter().rev() {
+            let slot = (self.slots.len() - 1) as u32;
+            self.unlink(slot);
+            self.index.remove(tuple);
+            self.slots.pop();
+        }
+        for (slot, tuple) in edit.removed.iter().rev() {
+            self.relink(*slot);
+            self.index.insert(tuple.clone(), *slot);
+        }
+    }
+
+    fn iter(&self) -> impl Iterator<Item = (u32, &Tuple)> + '_ {
+        let mut slot = self.slots[SENTINEL as usize].next;
+        std::iter::from_fn(move || {
+            if slot == SENTINEL {
+                return None;
+            }
+            let entry = &self.slots[slot as usize];
+            let item = (slot, &entry.tuple);
+            slot = entry.next;
+            Some(item)
+        })
+    }
+
+    /// The edit that turns the current value into `new` (duplicates in `new` are dropped,
+    /// SPEC §4): keep the current tuples that `new` starts with, in order, remove the other
+    /// current ones, append the rest of `new`. Kept tuples must be identical, not only
+    /// equal (`{2}` replaces `{2.0}`: terms come back as given, rule 14). The kept tuples are distinct (they are
+    /// current), so only the appended ones need checking for duplicates.
+    fn diff(&self, new: Vec<Tuple>) -> Edit {
+        let mut kept = 0;
+        let mut removed = Vec::new();
+        for (slot, tuple) in self.iter() {
+            if kept < new.len() && identical(&new[kept], tuple) {
+                kept += 1;
+            } else {
+                removed.push((slot, tuple.clone()));
+            }
+        }
+        let mut new = new;
+        let rest = new.split_off(kept);
+        let removed_slots: AHashSet<u32> = removed.iter().map(|(slot, _)| *slot).collect();
+        let mut seen: AHashSet<Tuple> = AHashSet::default();
+        let appended = rest
+            .into_iter()
+            .filter(|t| {
+                let duplicate_of_kept = self
+                    .index
+                    .get(t)
+                    .is_some_and(|slot| !removed_slots.contains(slot));
+                !duplicate_of_kept && seen.insert(t.clone())
+            })
+            .collect();
+        Edit { removed, appended }
+    }
+}
+
+/// Removes tuples equal to an earlier one (SPEC §4: the value is an ordered set).
+fn dedup(tuples: Vec<Tuple>) -> Vec<Tuple> {
+    let mut seen: AHashSet<Tuple> = AHashSet::with_capacity(tuples.len());
+    tuples
+        .into_iter()
+        .filter(|t| seen.insert(t.clone()))
+        .collect()
+}
+
+/// The values of every fluent of a domain along one situation tree.
+pub struct FluentStore {
+    cursors: Vec<RefCell<Cursor>>,
+    edits: RefCell<AHashMap<(NodeId, FluentId), Rc<Edit>>>,
+}
+
+fn busy() -> Error {
+    Error::Host("fluent store re-entered".into())
+}
+
+impl FluentStore {
+    pub fn new(n_fluents: usize) -> FluentStore {
+        FluentStore {
+            cursors: (0..n_fluents)
+                .map(|_| RefCell::new(Cursor::new()))
+                .collect(),
+            edits: RefCell::new(AHashMap::default()),
+        }
+    }
+
+    fn cursor_node(&self, fluent: FluentId) -> Result<Option<NodeId>> {
+        Ok(self.cursors[fluent as usize]
+            .try_borrow()
+            .map_err(|_| busy())?
+            .node)
+    }
+
+    /// Moves the fluent's cursor to `target`, computing values on the way as needed. Axioms
+    /// run with no borrow held; when they moved the cursor themselves, the walk starts over.
+    pub fn seek(
+        &self,
+        world: &World,
+        host: &dyn Host,
+        fluent: FluentId,
+        target: NodeId,
+    ) -> Result<()> {
+        let cell = &self.cursors[fluent as usize];
+        loop {
+            let Some(current) = self.cursor_node(fluent)? else {
+                let tuples = dedup(host.initially(world, fluent)?);
+                let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
+                if cursor.node.is_none() {
+                    for tuple in tuples {
+                        cursor.append(tuple);
+                    }
+                    cursor.node = Some(crate::situation::ROOT);
+                }
+                continue;
+            };
+            if current == target {
+                return Ok(());
+            }
+            let tree = world.tree.try_borrow().map_err(|_| busy())?;
+            let common = tree.common_ancestor(current, target);
+            if common != current {
+                // Undo the edits from the cursor up to the common ancestor.
+                let edits = self.edits.try_borrow().map_err(|_| busy())?;
+                let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
+                let mut node = current;
+                while node != common {
+                    if let Some(edit) = edits.get(&(node, fluent)) {
+                        cursor.undo(edit);
+                    }
+                    node = tree.parent(node);
+                }
+                cursor.node = Some(common);
+                continue;
+            }
+            let path = tree.path_down(current, target);
+            drop(tree);
+            for node in path {
+                let (action, args) = {
+                    let tree = world.tree.try_borrow().map_err(|_| busy())?;
+                    let (action, args) = tree.action(node);
+                    (action, args.clone())
+                };
+                let known = self
+                    .edits
+                    .try_borrow()
+                    .map_err(|_| busy())?
+                    .get(&(node, fluent))
+                    .cloned();
+                if let Some(edit) = known {
+                    let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
+                    cursor.redo(&edit);
+                    cursor.node = Some(node);
+                    continue;
+                }
+                let Some(axiom) = world.domain.effect(action, fluent) else {
+                    cell.try_borrow_mut().map_err(|_| busy())?.node = Some(node);
+                    continue;
+                };
+                let parent = world.tree.try_borrow().map_err(|_| busy())?.parent(node);
+                let prev: Vec<Tuple> = {
+                    let cursor = cell.try_borrow().map_err(|_| busy())?;
+                    cursor.iter().map(|(_, t)| t.clone()).collect()
+                };
+                let reuse = |terms: &[Term]| -> Option<Tuple> {
+                    let cursor = cell.try_borrow().ok()?;
+                    let (tuple, _) = cursor.index.get_key_value(terms)?;
+                    identical(tuple, terms).then(|| tuple.clone())
+                };
+                let new =
+                    host.effect(world, fluent, action, axiom, &args, &prev, parent, &reuse)?;
+                if self.cursor_node(fluent)? != Some(parent) {
+                    // The axiom's own queries moved the cursor: bring it back (no axiom runs,
+                    // every value on the way is known).
+                    self.seek(world, host, fluent, parent)?;
+                }
+                let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
+                let edit = Rc::new(cursor.diff(new));
+                cursor.redo(&edit);
+                cursor.node = Some(node);
+                self.edits
+                    .try_borrow_mut()
+                    .map_err(|_| busy())?
+                    .insert((node, fluent), edit);
+            }
+        }
+    }
+
+    /// Whether `tuple` is in the fluent's value at `node`.
+    pub fn contains(
+        &self,
+        world: &World,
+        host: &dyn Host,
+        fluent: FluentId,
+        node: NodeId,
+        tuple: &[Term],
+    ) -> Result<bool> {
+        self.seek(world, host, fluent, node)?;
+        let cursor = self.cursors[fluent as usize]
+            .try_borrow()
+            .map_err(|_| busy())?;
+        Ok(cursor.index.contains_key(tuple))
+    }
+
+    /// The first tuple after slot `after` (or the first of all) that `accept` takes, with
+    /// its slot, in the fluent's value at `node`.
+    pub fn scan(
+        &self,
+        world: &World,
+        host: &dyn Host,
+        fluent: FluentId,
+        node: NodeId,
+        after: Option<u32>,
+        mut accept: impl FnMut(&[Term]) -> bool,
+    ) -> Result<Option<(u32, Tuple)>> {
+        self.seek(world, host, fluent, node)?;
+        let cursor = self.cursors[fluent as usize]
+            .try_borrow()
+            .map_err(|_| busy())?;
+        let mut slot = cursor.slots[after.unwrap_or(SENTINEL) as usize].next;
+        while slot != SENTINEL {
+            let entry = &cursor.slots[slot as usize];
+            if accept(&entry.tuple) {
+                return Ok(Some((slot, entry.tuple.clone())));
+            }
+            slot = entry.next;
+        }
+        Ok(None)
+    }
+
+    /// Every tuple of the fluent's value at `node`, in order.
+    pub fn tuples(
+        &self,
+        world: &World,
+        host: &dyn Host,
+        fluent: FluentId,
+        node: NodeId,
+    ) -> Result<Vec<Tuple>> {
+        self.seek(world, host, fluent, node)?;
+        let cursor = self.cursors[fluent as usize]
+            .try_borrow()
+            .map_err(|_| busy())?;
+        Ok(cursor.iter().map(|(_, t)| t.clone()).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tuple(i: i64) -> Tuple {
+        Rc::from([Term::Int(i)])
+    }
+
+    fn values(cursor: &Cursor) -> Vec<i64> {
+        cursor
+            .iter()
+            .map(|(_, t)| match t[0] {
+                Term::Int(i) => i,
+                _ => -1,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_equal_tuple_of_another_subtype_replaces_the_old_one() {
+        let mut cursor = Cursor::new();
+        cursor.append(Rc::from([Term::Num(2.0)]));
+        let edit = cursor.diff(vec![Rc::from([Term::Int(2)])]);
+        cursor.redo(&edit);
+        let values: Vec<Tuple> = cursor.iter().map(|(_, t)| t.clone()).collect();
+        assert!(matches!(values[..], [ref t] if matches!(t[0], Term::Int(2))));
+    }
+
+    #[test]
+    fn undo_reverses_redo() {
+        let mut cursor = Cursor::new();
+        for i in 1..=4 {
+            cursor.append(tuple(i));
+        }
+        let edit = cursor.diff(vec![tuple(2), tuple(4), tuple(2), tuple(1), tuple(1)]);
+        cursor.redo(&edit);
+        assert_eq!(values(&cursor), vec![2, 4, 1]);
+        assert!(cursor.index.contains_key(&[Term::Int(1)][..]));
+        assert!(!cursor.index.contains_key(&[Term::Int(3)][..]));
+        cursor.undo(&edit);
+        assert_eq!(values(&cursor), vec![1, 2, 3, 4]);
+        assert!(cursor.index.contains_key(&[Term::Int(3)][..]));
+    }
+}

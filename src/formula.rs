@@ -1,0 +1,362 @@
+//! Formulas: whether they hold, and their witnesses, enumerated lazily (SPEC §7, §15 rules
+//! 13, 16, 17).
+//!
+//! In: a lowered formula, the situation node it is evaluated in, and the frame of variable
+//! values (`None` for a variable the formula is to bind). Out: a [`Solver`] whose `next`
+//! yields each witness in order, depth-first and left to right; the next witness is computed
+//! only when asked for. Invariant: `and`/`or`/atoms never recurse in Rust (goals and choice
+//! points are explicit); only checks (`not`, `implies`, comparisons' operands, nested
+//! `some`/`all`) run a nested solver, so Rust recursion is bounded by formula nesting, which
+//! the lowering limits to 200.
+
+use std::rc::Rc;
+
+use crate::ast::{CmpOp, Formula, FormulaId, Operand, Program, Slot};
+use crate::error::{Error, Result};
+use crate::situation::NodeId;
+use crate::term::{compare, Term};
+use crate::world::{Host, World};
+
+/// What a solver needs to read: the program, the world and the host behind the axioms.
+#[derive(Clone, Copy)]
+pub struct Ctx<'a> {
+    pub program: &'a Program,
+    pub world: &'a World,
+    pub host: &'a dyn Host,
+}
+
+/// Values of a frame's variables; `None` is unbound.
+pub type Bindings = Vec<Option<Term>>;
+
+enum Goal {
+    /// Enumerate the formula's witnesses.
+    Solve(FormulaId),
+    /// The formula holds, at most once (a ground part of an `or`).
+    Once(FormulaId),
+}
+
+struct GoalNode {
+    goal: Goal,
+    next: Goals,
+}
+
+type Goals = Option<Rc<GoalNode>>;
+
+/// Unlinks the rest of the list iteratively (an `and` may have 10^5 parts).
+impl Drop for GoalNode {
+    fn drop(&mut self) {
+        let mut next = self.next.take();
+        while let Some(node) = next {
+            match Rc::try_unwrap(node) {
+                Ok(mut node) => next = node.next.take(),
+                Err(_) => break,
+            }
+        }
+    }
+}
+
+fn push(goal: Goal, next: Goals) -> Goals {
+    Some(Rc::new(GoalNode { goal, next }))
+}
+
+enum Alternative {
+    /// The `or` at this formula, from part `next` on.
+    Or { formula: FormulaId, next: usize },
+    /// The atom at this formula, from the tuple after `after` on.
+    Atom { formula: FormulaId, after: u32 },
+}
+
+struct Choice {
+    alternative: Alternative,
+    goals: Goals,
+    trail_len: usize,
+}
+
+#[derive(PartialEq, Eq)]
+enum State {
+    Fresh,
+    Running,
+    Exhausted,
+}
+
+/// A lazy enumeration of one formula's witnesses.
+pub struct Solver {
+    node: NodeId,
+    bindings: Bindings,
+    trail: Vec<(Slot, Option<Term>)>,
+    goals: Goals,
+    choices: Vec<Choice>,
+    state: State,
+}
+
+fn value(operand: Operand, bindings: &Bindings) -> Option<Term> {
+    match operand {
+        Operand::Const(term) => Some(term),
+        Operand::Var(slot) => bindings[slot as usize],
+    }
+}
+
+impl Solver {
+    pub fn new(formula: FormulaId, node: NodeId, bindings: Bindings) -> Solver {
+        Solver {
+            node,
+            bindings,
+            trail: Vec::new(),
+            goals: push(Goal::Solve(formula), None),
+            choices: Vec::new(),
+            state: State::Fresh,
+        }
+    }
+
+    /// The bindings of the last witness found.
+    pub fn bindings(&self) -> &Bindings {
+        &self.bindings
+    }
+
+    /// Finds the next witness; false when there is none left.
+    pub fn next(&mut self, ctx: Ctx<'_>) -> Result<bool> {
+        match self.state {
+            State::Exhausted => return Ok(false),
+            State::Fresh => self.state = State::Running,
+            State::Running => {
+                if !self.backtrack(ctx)? {
+                    self.state = State::Exhausted;
+                    return Ok(false);
+                }
+            }
+        }
+        loop {
+            let Some(goal) = self.goals.take() else {
+                return Ok(true);
+            };
+            self.goals = goal.next.clone();
+            let ok = match goal.goal {
+                Goal::Solve(formula) => self.step(formula, ctx)?,
+                Goal::Once(formula) => check(formula, self.node, &self.bindings, ctx)?,
+            };
+            if !ok && !self.backtrack(ctx)? {
+                self.state = State::Exhausted;
+                return Ok(false);
+            }
+        }
+    }
+
+    fn bind(&mut self, slot: Slot, term: Term) {
+        self.trail.push((slot, self.bindings[slot as usize]));
+        self.bindings[slot as usize] = Some(term);
+    }
+
+    fn undo_to(&mut self, len: usize) {
+        while self.trail.len() > len {
+            if let Some((slot, old)) = self.trail.pop() {
+                self.bindings[slot as usize] = old;
+            }
+        }
+    }
+
+    /// Resumes the newest choice point with an alternative left.
+    fn backtrack(&mut self, ctx: Ctx<'_>) -> Result<bool> {
+        while let Some(choice) = self.choices.pop() {
+            self.undo_to(choice.trail_len);
+            match choice.alternative {
+                Alternative::Or { formula, next } => {
+                    let Formula::Or { parts, ground } = ctx.program.formula(formula) else {
+                        continue;
+                    };
+                    if next + 1 < parts.len() {
+                        self.choices.push(Choice {
+                            alternative: Alternative::Or {
+                                formula,
+                                next: next + 1,
+                            },
+                            goals: choice.goals.clone(),
+                            trail_len: choice.trail_len,
+                        });
+                    }
+                    let goal = if *ground {
+                        Goal::Once(parts[next])
+                    } else {
+                        Goal::Solve(parts[next])
+                    };
+                    self.goals = push(goal, choice.goals);
+                    return Ok(true);
+                }
+                Alternative::Atom { formula, after } => {
+                    self.goals = choice.goals;
+                    if self.enumerate_atom(formula, Some(after), ctx)? {
+                        return Ok(true);
+                    }
+                }
+            }
+        }
+        Ok(false)
+    }
+
+    /// Binds the atom's unbound variables to the first matching tuple after `after`, and
+    /// leaves a choice point for the tuples after it.
+    fn enumerate_atom(
+        &mut self,
+        formula: FormulaId,
+        after: Option<u32>,
+        ctx: Ctx<'_>,
+    ) -> Result<bool> {
+        let Formula::Atom { fluent, args } = ctx.program.formula(formula) else {
+            return Ok(false);
+        };
+        let bindings = &self.bindings;
+        let found =
+            ctx.world
+                .fluents
+                .scan(ctx.world, ctx.host, *fluent, self.node, after, |tuple| {
+                    matches(args, bindings, tuple)
+                })?;
+        let Some((slot, tuple)) = found else {
+            return Ok(false);
+        };
+        let trail_len = self.trail.len();
+        self.choices.push(Choice {
+            alternative: Alternative::Atom {
+                formula,
+                after: slot,
+            },
+            goals: self.goals.clone(),
+            trail_len,
+        });
+        for (i, arg) in args.iter().enumerate() {
+            if let Operand::Var(slot) = *arg {
+                if self.bindings[slot as usize].is_none() {
+                    self.bind(slot, tuple[i]);
+                }
+            }
+        }
+        Ok(true)
+    }
+
+    /// Runs one goal; false when it fails.
+    fn step(&mut self, formula: FormulaId, ctx: Ctx<'_>) -> Result<bool> {
+        let bindings = &self.bindings;
+        match ctx.program.formula(formula) {
+            Formula::Const(b) => Ok(*b),
+            Formula::Atom { fluent, args } => {
+                let ground: Option<Vec<Term>> = args.iter().map(|a| value(*a, bindings)).collect();
+                match ground {
+                    Some(tuple) => ctx
+                        .world
+                        .fluents
+                        .contains(ctx.world, ctx.host, *fluent, self.node, &tuple),
+                    None => self.enumerate_atom(formula, None, ctx),
+                }
+            }
+            Formula::And(parts) => {
+                for part in parts.iter().rev() {
+                    self.goals = push(Goal::Solve(*part), self.goals.take());
+                }
+                Ok(true)
+            }
+            Formula::Or { parts, ground } => {
+                if parts.is_empty() {
+                    return Ok(false);
+                }
+                if parts.len() > 1 {
+                    self.choices.push(Choice {
+                        alternative: Alternative::Or { formula, next: 1 },
+                        goals: self.goals.clone(),
+                        trail_len: self.trail.len(),
+                    });
+                }
+                let goal = if *ground {
+                    Goal::Once(parts[0])
+                } else {
+                    Goal::Solve(parts[0])
+                };
+                self.goals = push(goal, self.goals.take());
+                Ok(true)
+            }
+            Formula::Not(f) => Ok(!check(*f, self.node, bindings, ctx)?),
+            Formula::Implies(f, g) => {
+                Ok(!check(*f, self.node, bindings, ctx)? || check(*g, self.node, bindings, ctx)?)
+            }
+            Formula::Some { vars, body } => {
+                let mut inner = bindings.clone();
+                for slot in vars.iter() {
+                    inner[*slot as usize] = None;
+                }
+                Solver::new(*body, self.node, inner).next(ctx)
+            }
+            Formula::All { vars, cond, body } => {
+                let mut inner = bindings.clone();
+                for slot in vars.iter() {
+                    inner[*slot as usize] = None;
+                }
+                let mut witnesses = Solver::new(*cond, self.node, inner);
+                while witnesses.next(ctx)? {
+                    if !check(*body, self.node, witnesses.bindings(), ctx)? {
+                        return Ok(false);
+                    }
+                }
+                Ok(true)
+            }
+            Formula::Compare { op, left, right } => {
+                let (Some(a), Some(b)) = (value(*left, bindings), value(*right, bindings)) else {
+                    return Err(Error::Host("comparison of an unbound variable".into()));
+                };
+                match op {
+                    CmpOp::Eq => Ok(a == b),
+                    CmpOp::Ne => Ok(a != b),
+                    _ => {
+                        let order =
+                            compare(a, b, &ctx.world.interner.borrow()).map_err(|message| {
+                                Error::Compare {
+                                    path: ctx.program.formula_path(formula).to_string(),
+                                    message,
+                                }
+                            })?;
+                        Ok(match op {
+                            CmpOp::Lt => order.is_lt(),
+                            CmpOp::Le => order.is_le(),
+                            CmpOp::Gt => order.is_gt(),
+                            _ => order.is_ge(),
+                        })
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Whether a tuple matches an atom's arguments: constants and bound variables equal, an
+/// unbound variable that occurs twice the same value both times.
+fn matches(args: &[Operand], bindings: &Bindings, tuple: &[Term]) -> bool {
+    for (i, arg) in args.iter().enumerate() {
+        match *arg {
+            Operand::Const(term) => {
+                if term != tuple[i] {
+                    return false;
+                }
+            }
+            Operand::Var(slot) => match bindings[slot as usize] {
+                Some(term) => {
+                    if term != tuple[i] {
+                        return false;
+                    }
+                }
+                None => {
+                    let first = args[..i]
+                        .iter()
+                        .position(|a| matches!(a, Operand::Var(s) if *s == slot));
+                    if let Some(j) = first {
+                        if tuple[j] != tuple[i] {
+                            return false;
+                        }
+                    }
+                }
+            },
+        }
+    }
+    true
+}
+
+/// Whether the formula holds (has a witness) with these bindings; binds nothing outside.
+pub fn check(formula: FormulaId, node: NodeId, bindings: &Bindings, ctx: Ctx<'_>) -> Result<bool> {
+    Solver::new(formula, node, bindings.clone()).next(ctx)
+}

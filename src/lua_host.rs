@@ -1,0 +1,519 @@
+//! The Lua side of axiom calls: the [`Host`] that calls `Poss`, `initially` and effect
+//! axioms, and the situation tables handed to them.
+//!
+//! In: node ids and terms from the search and the fluent store. Out: the axioms' answers as
+//! native values, checked (SPEC §15 rule 21), and their errors prefixed with the call they
+//! came from (COMPATIBILITY item 14). Situation tables come from a small pool: a table is
+//! moved to the node of each call by popping and pushing entries, and stays unchanged while
+//! the call it was handed to runs (rule 22), so nested calls take another one. Invariant:
+//! the number of live mlua handles held here is a small constant plus the pool, whatever the
+//! search does; every axiom call marks itself in [`Shared`] (so `Do` inside it is refused).
+
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
+
+use mlua::{Function, Lua, MultiValue, Table, Value, WeakLua};
+
+use crate::ast::{ActionId, FluentId};
+use crate::domain::{AxiomId, Initially};
+use crate::error::{Error, Result};
+use crate::lower::describe;
+use crate::situation::NodeId;
+use crate::term::{Interner, Term, Tuple};
+use crate::world::{Host, World};
+
+fn host_error(e: mlua::Error) -> Error {
+    Error::Host(e.to_string())
+}
+
+/// One search, host and world, while it runs (for `holds`/`has_fval` inside its axioms).
+#[derive(Clone)]
+pub struct Active {
+    pub world: Rc<World>,
+    pub host: Rc<LuaHost>,
+}
+
+/// State shared by every call in one Lua state: how many axioms run now, the envs of the
+/// calls whose axioms run, and the searches running.
+#[derive(Default)]
+pub struct Shared {
+    pub axiom_depth: Cell<u32>,
+    /// Per running axiom, the env its helpers default to (`None`: the global table).
+    pub axiom_envs: RefCell<Vec<Option<Table>>>,
+    pub active: RefCell<Vec<Active>>,
+}
+
+impl Shared {
+    /// The search and node a situation table handed to a running axiom stands for.
+    pub fn recognize(&self, table: &Table) -> Option<(Active, NodeId)> {
+        let active = self.active.borrow();
+        for entry in active.iter().rev() {
+            if let Some(node) = entry.host.node_of(table) {
+                return Some((entry.clone(), node));
+            }
+        }
+        None
+    }
+}
+
+/// Marks a search as running until dropped.
+pub struct Running {
+    shared: Rc<Shared>,
+}
+
+impl Running {
+    pub fn start(shared: &Rc<Shared>, active: Active) -> Running {
+        shared.active.borrow_mut().push(active);
+        Running {
+            shared: shared.clone(),
+        }
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        self.shared.active.borrow_mut().pop();
+    }
+}
+
+struct SitTable {
+    table: Table,
+    node: NodeId,
+    len: usize,
+    pinned: u32,
+}
+
+pub struct LuaHost {
+    lua: WeakLua,
+    axioms: Table,
+    invoke: Function,
+    build: Function,
+    flatten: Function,
+    env: Table,
+    /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
+    /// axioms, and its situation tables are recognized. A helper's host (`holds`,
+    /// `has_fval`) passes neither on (COMPATIBILITY item 18; its domain is partial).
+    search: bool,
+    shared: Rc<Shared>,
+    sits: RefCell<Vec<SitTable>>,
+}
+
+/// Releases a pinned situation table and the axiom mark when a call ends.
+struct CallGuard<'a> {
+    host: &'a LuaHost,
+    sit: Option<usize>,
+}
+
+impl Drop for CallGuard<'_> {
+    fn drop(&mut self) {
+        let shared = &self.host.shared;
+        shared
+            .axiom_depth
+            .set(shared.axiom_depth.get().saturating_sub(1));
+        shared.axiom_envs.borrow_mut().pop();
+        if let Some(i) = self.sit {
+            if let Some(sit) = self.host.sits.borrow_mut().get_mut(i) {
+                sit.pinned = sit.pinned.saturating_sub(1);
+            }
+        }
+    }
+}
+
+impl LuaHost {
+    pub fn new(
+        lua: &Lua,
+        axioms: Table,
+        env: Table,
+        search: bool,
+        shared: Rc<Shared>,
+    ) -> Result<LuaHost> {
+        let helpers: Table = lua
+            .named_registry_value("golog.helpers")
+            .map_err(host_error)?;
+        let invoke: Function = helpers.raw_get("invoke").map_err(host_error)?;
+        let build: Function = helpers.raw_get("build").map_err(host_error)?;
+        let flatten: Function = helpers.raw_get("flatten").map_err(host_error)?;
+        Ok(LuaHost {
+            lua: lua.weak(),
+            axioms,
+            invoke,
+            build,
+            flatten,
+            env,
+            search,
+            shared,
+            sits: RefCell::new(Vec::new()),
+        })
+    }
+
+    pub fn env(&self) -> &Table {
+        &self.env
+    }
+
+    fn lua(&self) -> Result<Lua> {
+        self.lua
+            .try_upgrade()
+            .ok_or_else(|| Error::Host("the Lua state is gone".into()))
+    }
+
+    /// The node a pinned situation table of this host stands for.
+    pub fn node_of(&self, table: &Table) -> Option<NodeId> {
+        if !self.search {
+            return None;
+        }
+        let sits = self.sits.borrow();
+        sits.iter()
+            .find(|sit| sit.pinned > 0 && sit.table.to_pointer() == table.to_pointer())
+            .map(|sit| sit.node)
+    }
+
+    pub fn term_value(lua: &Lua, world: &World, term: Term) -> Result<Value> {
+        Ok(match term {
+            Term::Bool(b) => Value::Boolean(b),
+            Term::Int(i) => Value::Integer(i),
+            Term::Num(f) => Value::Number(f),
+            Term::Str(s) => Value::String(
+                lua.create_string(world.interner.borrow().bytes(s))
+                    .map_err(host_error)?,
+            ),
+        })
+    }
+
+    /// A new `{name, {args}}` table.
+    pub fn action_table(lua: &Lua, world: &World, node: NodeId) -> Result<Table> {
+        let (action, args) = {
+            let tree = world.tree.borrow();
+            let (action, args) = tree.action(node);
+            (action, args.clone())
+        };
+        let name = world.domain.actions[action as usize].name;
+        let args_table = lua
+            .create_table_with_capacity(args.len(), 0)
+            .map_err(host_error)?;
+        for (i, term) in args.iter().enumerate() {
+            args_table
+                .raw_set(i + 1, Self::term_value(lua, world, *term)?)
+                .map_err(host_error)?;
+        }
+        let entry = lua.create_table_with_capacity(2, 0).map_err(host_error)?;
+        let name = lua
+            .create_string(world.interner.borrow().bytes(name))
+            .map_err(host_error)?;
+        entry.raw_set(1, name).map_err(host_error)?;
+        entry.raw_set(2, args_table).map_err(host_error)?;
+        Ok(entry)
+    }
+
+    /// A new situation table for `node`, laid out like `Do`'s result.
+    pub fn situation_table(lua: &Lua, world: &World, node: NodeId) -> Result<Table> {
+        let history = world.tree.borrow().history(node);
+        let table = lua
+            .create_table_with_capacity(history.len(), 0)
+            .map_err(host_error)?;
+        for (i, n) in history.into_iter().enumerate() {
+            table
+                .raw_set(i + 1, Self::action_table(lua, world, n)?)
+                .map_err(host_error)?;
+        }
+        Ok(table)
+    }
+
+    /// A pooled situation table moved to `node` and pinned; its index in the pool.
+    fn pin_situation(&self, lua: &Lua, world: &World, node: NodeId) -> Result<usize> {
+        let index = {
+            let mut sits = self.sits.borrow_mut();
+            match sits.iter().position(|sit| sit.pinned == 0) {
+                Some(i) => i,
+                None => {
+                    let table = lua.create_table().map_err(host_error)?;
+                    sits.push(SitTable {
+                        table,
+                        node: crate::situation::ROOT,
+                        len: 0,
+                        pinned: 0,
+                    });
+                    sits.len() - 1
+                }
+            }
+        };
+        let (table, from, len) = {
+            let mut sits = self.sits.borrow_mut();
+            let sit = &mut sits[index];
+            sit.pinned += 1;
+            (sit.table.clone(), sit.node, sit.len)
+        };
+        if from != node {
+            let (keep, path) = {
+                let tree = world.tree.borrow();
+                let common = tree.common_ancestor(from, node);
+                (tree.depth(common) as usize, tree.path_down(common, node))
+            };
+            for i in (keep + 1..=len).rev() {
+                table.raw_set(i, Value::Nil).map_err(host_error)?;
+            }
+            for (k, n) in path.iter().enumerate() {
+                table
+                    .raw_set(keep + k + 1, Self::action_table(lua, world, *n)?)
+                    .map_err(host_error)?;
+            }
+            let mut sits = self.sits.borrow_mut();
+            sits[index].node = node;
+            sits[index].len = keep + path.len();
+        }
+        Ok(index)
+    }
+
+    /// Calls axiom `axiom` with `args` through the pcall helper; the situation (if any) is
+    /// pinned for the call. Errors come back prefixed with `origin`.
+    fn call(
+        &self,
+        world: &World,
+        axiom: AxiomId,
+        args: Vec<Value>,
+        node: Option<NodeId>,
+        origin: impl Fn() -> String,
+    ) -> Result<Value> {
+        let lua = self.lua()?;
+        let function: Value = self.axioms.raw_get(axiom).map_err(host_error)?;
+        let sit = match node {
+            Some(node) => Some(self.pin_situation(&lua, world, node)?),
+            None => None,
+        };
+        self.shared
+            .axiom_depth
+            .set(self.shared.axiom_depth.get() + 1);
+        {
+            let mut envs = self.shared.axiom_envs.borrow_mut();
+            let env = if self.search {
+                Some(self.env.clone())
+            } else {
+                envs.last().cloned().flatten()
+            };
+            envs.push(env);
+        }
+        let guard = CallGuard { host: self, sit };
+        let mut values = Vec::with_capacity(args.len() + 2);
+        values.push(function);
+        values.extend(args);
+        if let Some(i) = sit {
+            values.push(Value::Table(self.sits.borrow()[i].table.clone()));
+        }
+        let result = self
+            .invoke
+            .call::<(bool, Value)>(MultiValue::from_vec(values));
+        drop(guard);
+        match result {
+            Ok((true, value)) => Ok(value),
+            Ok((false, message)) => {
+                let message = match message {
+                    Value::String(s) => s.to_string_lossy(),
+                    other => format!("{other:?}"),
+                };
+                Err(Error::Axiom {
+                    origin: origin(),
+                    message,
+                })
+            }
+            Err(e) => Err(Error::Axiom {
+                origin: origin(),
+                message: e.to_string(),
+            }),
+        }
+    }
+
+    /// A new list of new tuple tables (an effect axiom's `prev`), built by the Lua helper
+    /// from chunks of flat terms: few crossings, and few live handles at a time.
+    fn build_list(
+        &self,
+        lua: &Lua,
+        world: &World,
+        arity: usize,
+        tuples: &[Tuple],
+    ) -> Result<Table> {
+        const CHUNK_TERMS: usize = 240;
+        let list = lua
+            .create_table_with_capacity(tuples.len(), 0)
+            .map_err(host_error)?;
+        let per_chunk = (CHUNK_TERMS / arity).max(1);
+        for chunk in tuples.chunks(per_chunk) {
+            let mut values = Vec::with_capacity(chunk.len() * arity + 2);
+            values.push(Value::Table(list.clone()));
+            values.push(Value::Integer(arity as i64));
+            for tuple in chunk {
+                for term in tuple.iter() {
+                    values.push(Self::term_value(lua, world, *term)?);
+                }
+            }
+            self.build
+                .call::<()>(MultiValue::from_vec(values))
+                .map_err(host_error)?;
+        }
+        Ok(list)
+    }
+
+    fn show_args(world: &World, args: &[Term]) -> String {
+        let interner = world.interner.borrow();
+        args.iter()
+            .map(|t| interner.show(*t))
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
+    fn arg_values(lua: &Lua, world: &World, args: &[Term]) -> Result<Vec<Value>> {
+        args.iter()
+            .map(|t| Self::term_value(lua, world, *t))
+            .collect()
+    }
+
+    fn name(world: &World, id: crate::term::StrId) -> String {
+        world.interner.borrow().text(id)
+    }
+}
+
+impl Host for LuaHost {
+    fn possible(
+        &self,
+        world: &World,
+        action: ActionId,
+        args: &[Term],
+        node: NodeId,
+    ) -> Result<bool> {
+        let lua = self.lua()?;
+        let decl = &world.domain.actions[action as usize];
+        let values = Self::arg_values(&lua, world, args)?;
+        let origin = || {
+            format!(
+                "{}.Poss({})",
+                Self::name(world, decl.name),
+                Self::show_args(world, args)
+            )
+        };
+        let result = self.call(world, decl.poss, values, Some(node), origin)?;
+        Ok(!matches!(result, Value::Nil | Value::Boolean(false)))
+    }
+
+    fn initially(&self, world: &World, fluent: FluentId) -> Result<Vec<Tuple>> {
+        let decl = &world.domain.fluents[fluent as usize];
+        let name = Self::name(world, decl.name);
+        match &decl.initially {
+            Initially::Value(value) => value.clone(),
+            Initially::Function(axiom) => {
+                let origin = || format!("{name}.initially()");
+                let value = self.call(world, *axiom, Vec::new(), None, origin)?;
+                let where_ = format!("fluent {name}: value");
+                read_value(
+                    &self.flatten,
+                    &value,
+                    decl.arity,
+                    &where_,
+                    &world.interner,
+                    &|_| None,
+                )
+            }
+        }
+    }
+
+    fn effect(
+        &self,
+        world: &World,
+        fluent: FluentId,
+        action: ActionId,
+        axiom: AxiomId,
+        args: &[Term],
+        prev: &[Tuple],
+        node: NodeId,
+        reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+    ) -> Result<Vec<Tuple>> {
+        let lua = self.lua()?;
+        let decl = &world.domain.fluents[fluent as usize];
+        let mut values = Self::arg_values(&lua, world, args)?;
+        let prev_value = if decl.arity == 0 {
+            Value::Boolean(!prev.is_empty())
+        } else {
+            Value::Table(self.build_list(&lua, world, decl.arity, prev)?)
+        };
+        values.push(prev_value);
+        let origin = || {
+            format!(
+                "{}.{}({})",
+                Self::name(world, decl.name),
+                Self::name(world, world.domain.actions[action as usize].name),
+                Self::show_args(world, args)
+            )
+        };
+        let value = self.call(world, axiom, values, Some(node), origin)?;
+        let where_ = format!(
+            "fluent {}: value returned by {}",
+            Self::name(world, decl.name),
+            origin()
+        );
+        read_value(
+            &self.flatten,
+            &value,
+            decl.arity,
+            &where_,
+            &world.interner,
+            reuse,
+        )
+    }
+}
+
+/// Checks a value that the domain gave for a fluent (SPEC §15 rule 21) and reads it into
+/// tuples, through the Lua helper `flatten`. `where_` names it in messages (`fluent on:
+/// value`); `reuse` gives an existing tuple equal to new terms, to share it.
+pub fn read_value(
+    flatten: &Function,
+    value: &Value,
+    arity: usize,
+    where_: &str,
+    interner: &RefCell<Interner>,
+    reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+) -> Result<Vec<Tuple>> {
+    if arity == 0 {
+        return match value {
+            Value::Nil | Value::Boolean(false) => Ok(Vec::new()),
+            Value::Boolean(true) => Ok(vec![Rc::from([])]),
+            other => Err(Error::Value(format!(
+                "{where_}: value must be true, false or nil, got {}",
+                describe(other)
+            ))),
+        };
+    }
+    type Flattened = (
+        Option<Table>,
+        Option<String>,
+        Option<i64>,
+        Option<i64>,
+        Option<String>,
+    );
+    let (flat, code, i, j, got): Flattened = flatten
+        .call((value.clone(), arity as i64))
+        .map_err(host_error)?;
+    let Some(flat) = flat else {
+        let (i, j, got) = (i.unwrap_or(0), j.unwrap_or(0), got.unwrap_or_default());
+        let message = match code.as_deref().unwrap_or("") {
+            "value" => format!("{where_}: value must be a list of tuples, got {got}"),
+            "tuple" => format!("{where_}[{i}]: a tuple must be a table, got {got}"),
+            "length" => format!("{where_}[{i}]: tuple has {j} elements, arity is {arity}"),
+            _ => format!("{where_}[{i}][{j}]: not a term ({got})"),
+        };
+        return Err(Error::Value(message));
+    };
+    let mut terms: Vec<Term> = Vec::with_capacity(flat.raw_len());
+    {
+        let mut interner = interner
+            .try_borrow_mut()
+            .map_err(|_| Error::Host("interner busy".into()))?;
+        flat.for_each_value::<Value>(|v| {
+            if let Some(term) = crate::lower::to_term(&v, &mut interner) {
+                terms.push(term);
+            }
+            Ok(())
+        })
+        .map_err(host_error)?;
+    }
+    Ok(terms
+        .chunks(arity)
+        .map(|chunk| reuse(chunk).unwrap_or_else(|| Rc::from(chunk)))
+        .collect())
+}

@@ -1,0 +1,60 @@
+//! The command-line program: the paper's elevator file prints the paper's trace on both
+//! backends; errors exit non-zero with a message.
+
+use std::process::Command;
+
+fn golog(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_golog"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the golog binary runs")
+}
+
+const TRACE: &str = "down(3) turnoff(3) open close up(5) turnoff(5) open close down(0) open";
+
+#[test]
+fn run_prints_the_elevator_trace_on_both_backends() {
+    for backend in ["native", "reference"] {
+        let out = golog(&[
+            "examples/elevator.lua",
+            "--run",
+            "proc_control",
+            "--backend",
+            backend,
+        ]);
+        assert!(
+            out.status.success(),
+            "{backend}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let mut lines = stdout.lines();
+        assert_eq!(lines.next(), Some(TRACE), "{backend}");
+        assert_eq!(lines.next(), Some("failure: false"), "{backend}");
+        assert!(
+            lines.next().is_some_and(|l| l.starts_with("time: ")),
+            "{backend}"
+        );
+    }
+}
+
+#[test]
+fn all_counts_the_executions() {
+    let out = golog(&["examples/elevator.lua", "--run", "proc_control", "--all"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("executions: 2\n"));
+}
+
+#[test]
+fn errors_exit_non_zero_with_a_golog_message() {
+    let out = golog(&["examples/elevator.lua", "--run", "nosuch"]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.starts_with("golog: program[1]: unknown statement 'nosuch'"),
+        "{stderr}"
+    );
+    let out = golog(&["no/such/file.lua"]);
+    assert!(!out.status.success());
+}
