@@ -1,15 +1,75 @@
 #!/usr/bin/env bash
-# The whole test suite: the Rust tests (which run the compat corpus under the embedded Lua 5.4)
-# and the compat corpus on the reference under each stock interpreter (lua5.1, lua5.4, luajit).
-# With GOLOG_REQUIRE_ALL_HOSTS=1 a missing stock interpreter is a failure, not a skip.
+# The whole test suite.
+#
+#  1. cargo test: unit and integration tests under the embedded Lua 5.4, among them the compat
+#     corpus on both backends, the differential property tests and the hostile-input suite.
+#  2. The differential property tests again under embedded Lua 5.1 and LuaJIT builds.
+#  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
+#     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit.
+#  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
+#  5. The benchmarks' smoke run: every workload at a small size, results checked, no timing.
+#
+# A stock interpreter or tool that is missing is reported as SKIPPED, never as passed; with
+# GOLOG_REQUIRE_ALL_HOSTS=1 (CI) it is a failure. PROPTEST_CASES sets the number of
+# differential cases (see tests/differential.rs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # The stock interpreters and module headers; skipped hosts are reported if this cannot install.
 bash scripts/install-deps.sh || echo "test-all: continuing without the missing packages"
 
-echo "== cargo test"
+require_all="${GOLOG_REQUIRE_ALL_HOSTS:-0}"
+skipped=()
+skip() {
+  if [ "$require_all" = "1" ]; then
+    echo "test-all: $1 is required (GOLOG_REQUIRE_ALL_HOSTS=1) but missing" >&2
+    exit 1
+  fi
+  echo "== SKIPPED: $1"
+  skipped+=("$1")
+}
+
+echo "== cargo test (embedded Lua 5.4)"
 cargo test
 
-echo "== compat corpus: reference on stock interpreters"
-bash compat_tests/run-stock.sh reference
+for host in lua51 luajit; do
+  echo "== differential property tests (embedded $host)"
+  PROPTEST_CASES="${PROPTEST_CASES:-500}" cargo test --no-default-features \
+    --features "$host,vendored" --target-dir "target/test-$host" --test differential
+done
+
+for host in lua51 lua54 luajit; do
+  echo "== build the module for $host"
+  bash scripts/build-module.sh "$host"
+done
+
+for impl in reference native; do
+  echo "== compat corpus: $impl on stock interpreters"
+  bash compat_tests/run-stock.sh "$impl"
+done
+
+if command -v luarocks >/dev/null 2>&1; then
+  echo "== luarocks make into a scratch tree"
+  tree=$(mktemp -d)
+  luarocks make --tree "$tree" golog-rs-dev-1.rockspec >/dev/null
+  lua_of_luarocks=$(luarocks config variables.LUA)
+  so=$(find "$tree" -name golog.so | head -n 1)
+  backend=$("$lua_of_luarocks" -e "package.cpath='$(dirname "$so")/?.so;'..package.cpath; io.write(require('golog').backend)")
+  rm -rf "$tree"
+  if [ "$backend" != "native" ]; then
+    echo "test-all: the module luarocks installed reports backend '$backend'" >&2
+    exit 1
+  fi
+  echo "luarocks: installed and loaded by $lua_of_luarocks (backend native)"
+else
+  skip "luarocks (Debian package luarocks)"
+fi
+
+echo "== benchmarks smoke run"
+bash benches/smoke.sh
+
+if [ "${#skipped[@]}" -gt 0 ]; then
+  echo "test-all: done, SKIPPED: ${skipped[*]}"
+else
+  echo "test-all: done, nothing skipped"
+fi

@@ -144,7 +144,10 @@ fn generator_is_deterministic_and_shrinks_to_a_valid_case() {
     assert_eq!(first, second);
     let simplest = domain_gen::generate(&mut domain_gen::Chooser::new(&[]));
     let rows = run_both(&format!("require \"golog\"\n{simplest}")).expect("harness runs");
-    let do_row = rows.iter().find(|r| r.label.starts_with("Do(")).expect("a Do row");
+    let do_row = rows
+        .iter()
+        .find(|r| r.label.starts_with("Do("))
+        .expect("a Do row");
     assert!(
         do_row.reference.starts_with("ok ") && do_row.reference == do_row.native,
         "simplest case: {} vs {}\n{simplest}",

@@ -100,7 +100,9 @@ pub fn generate(chooser: &mut Chooser<'_>) -> String {
     let procs = (0..n_procs)
         .map(|i| Proc {
             name: format!("p{}", i + 1),
-            params: (0..chooser.below(3)).map(|j| format!("v{}", j + 1)).collect(),
+            params: (0..chooser.below(3))
+                .map(|j| format!("v{}", j + 1))
+                .collect(),
         })
         .collect();
     let mut generator = Generator {
@@ -123,7 +125,9 @@ fn quote_list(names: &[String]) -> String {
 impl Generator<'_, '_> {
     fn domain_file(&mut self) -> String {
         let mut out = String::new();
-        out.push_str("-- A generated domain (tests/differential.rs); runnable with require \"golog\".\n");
+        out.push_str(
+            "-- A generated domain (tests/differential.rs); runnable with require \"golog\".\n",
+        );
         let names = |v: Vec<String>| quote_list(&v);
         let _ = writeln!(
             out,
@@ -218,7 +222,7 @@ impl Generator<'_, '_> {
             let mut head = params.clone();
             head.push("prev".into());
             head.push("s".into());
-            let body = self.effect_body(arity, action_arity);
+            let body = self.effect_body(arity, action_arity, f > 0);
             let _ = writeln!(
                 out,
                 "function {name}.{}({}) {body} end",
@@ -242,9 +246,10 @@ impl Generator<'_, '_> {
         format!("{{{}}}", terms.join(", "))
     }
 
-    /// A has_fval query on the axiom's situation `s`; free arguments are nil.
-    fn axiom_query(&mut self, action_arity: usize) -> String {
-        let f = self.chooser.below(self.fluents.len());
+    /// A has_fval query on the axiom's situation `s`; free arguments are nil. `among` is how
+    /// many fluents (the first ones) it may ask about.
+    fn axiom_query(&mut self, action_arity: usize, among: usize) -> String {
+        let f = self.chooser.below(among);
         let arity = self.fluents[f].arity;
         let args: Vec<String> = (0..arity)
             .map(|_| {
@@ -262,13 +267,21 @@ impl Generator<'_, '_> {
         )
     }
 
-    fn effect_body(&mut self, arity: usize, action_arity: usize) -> String {
+    /// The effect of an action on a fluent. Only the effects of the other fluents read a
+    /// fluent's value in `s`, and only the first fluent's: regression (the reference) then
+    /// costs O(n^2) axiom calls for n actions, where effects that read their own fluent, or
+    /// each other's, cost O(2^n) and would make the reference the bottleneck.
+    fn effect_body(&mut self, arity: usize, action_arity: usize, may_read: bool) -> String {
         if arity == 0 {
             return match self.chooser.below(5) {
                 0 => "return true".into(),
                 1 => "return false".into(),
                 2 => "return not prev".into(),
-                3 => format!("if {} then return true end return prev", self.axiom_query(action_arity)),
+                3 if may_read => format!(
+                    "if {} then return true end return prev",
+                    self.axiom_query(action_arity, 1)
+                ),
+                3 => "return prev".into(),
                 _ => "return nil".into(),
             };
         }
@@ -278,7 +291,10 @@ impl Generator<'_, '_> {
                     "prev[#prev + 1] = {}; return prev",
                     g.axiom_tuple(arity, action_arity)
                 ),
-                1 => format!("return Retract({}, prev)", g.axiom_tuple(arity, action_arity)),
+                1 => format!(
+                    "return Retract({}, prev)",
+                    g.axiom_tuple(arity, action_arity)
+                ),
                 2 => {
                     let n = g.chooser.below(3);
                     let tuples: Vec<String> =
@@ -290,11 +306,12 @@ impl Generator<'_, '_> {
         };
         match self.chooser.below(10) {
             0..=6 => simple(self),
-            7 | 8 => {
-                let query = self.axiom_query(action_arity);
+            7 | 8 if may_read => {
+                let query = self.axiom_query(action_arity, 1);
                 let then = simple(self);
                 format!("if {query} then {then} end return prev")
             }
+            7 | 8 => simple(self),
             // A value of the wrong shape: an error when it is met (SPEC §15 rule 21).
             _ => format!("return {{{}}}", self.axiom_tuple(arity + 1, action_arity)),
         }
@@ -317,9 +334,9 @@ impl Generator<'_, '_> {
         let choice = self.chooser.below(if depth == 0 { 5 } else { 8 });
         match choice {
             0 => "true".into(),
-            1 => self.axiom_query(arity),
+            1 => self.axiom_query(arity, self.fluents.len()),
             2 => format!("#s < {}", 2 + self.chooser.below(6)),
-            3 => format!("not {}", self.axiom_query(arity)),
+            3 => format!("not {}", self.axiom_query(arity, self.fluents.len())),
             4 => {
                 let term = self.axiom_term(arity);
                 let constant = self.constant();
@@ -505,7 +522,10 @@ impl Generator<'_, '_> {
                 let numeric = op != "=" && op != "~=" && self.chooser.chance(75);
                 let (a, b) = if numeric {
                     let numbers = ["1", "2", "2.0"];
-                    (self.chooser.pick(&numbers).to_string(), self.chooser.pick(&numbers).to_string())
+                    (
+                        self.chooser.pick(&numbers).to_string(),
+                        self.chooser.pick(&numbers).to_string(),
+                    )
                 } else {
                     (self.term(scope), self.term(scope))
                 };
