@@ -76,9 +76,21 @@ fn run_both(source: &str) -> mlua::Result<Vec<Row>> {
 struct Coverage {
     do_calls: Cell<u64>,
     do_ok: Cell<u64>,
+    /// Cases generated so far, and the number of the first that failed (before shrinking).
+    cases_run: Cell<u64>,
+    first_failure: Cell<Option<u64>>,
 }
 
 fn check_case(choices: &[u16], coverage: &Coverage) -> Result<(), TestCaseError> {
+    coverage.cases_run.set(coverage.cases_run.get() + 1);
+    let result = compare_backends(choices, coverage);
+    if result.is_err() && coverage.first_failure.get().is_none() {
+        coverage.first_failure.set(Some(coverage.cases_run.get()));
+    }
+    result
+}
+
+fn compare_backends(choices: &[u16], coverage: &Coverage) -> Result<(), TestCaseError> {
     let mut chooser = domain_gen::Chooser::new(choices);
     let source = format!("require \"golog\"\n{}", domain_gen::generate(&mut chooser));
     if let Ok(dir) = std::env::var("GOLOG_DIFF_DUMP") {
@@ -119,12 +131,15 @@ fn reference_and_native_agree_on_random_domains() {
     let coverage = Coverage {
         do_calls: Cell::new(0),
         do_ok: Cell::new(0),
+        cases_run: Cell::new(0),
+        first_failure: Cell::new(None),
     };
     let result = runner.run(&vec(any::<u16>(), 0..500), |choices| {
         check_case(&choices, &coverage)
     });
     if let Err(error) = result {
-        panic!("{error}");
+        let first = coverage.first_failure.get().unwrap_or(0);
+        panic!("differential: case {first} was the first to fail (then shrunk)\n{error}");
     }
     let (calls, ok) = (coverage.do_calls.get(), coverage.do_ok.get());
     println!("differential: {calls} Do calls compared, {ok} succeeded on both backends");
