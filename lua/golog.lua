@@ -15,8 +15,9 @@
 --
 -- Runs unchanged on Lua 5.1, Lua 5.4 and LuaJIT 2.1.
 
-local type, next, ipairs, rawget, rawequal, tostring, error, pcall, setmetatable, getmetatable =
-  type, next, ipairs, rawget, rawequal, tostring, error, pcall, setmetatable, getmetatable
+local type, next, ipairs, rawget, rawset, rawequal, tostring, error, pcall =
+  type, next, ipairs, rawget, rawset, rawequal, tostring, error, pcall
+local setmetatable, getmetatable = setmetatable, getmetatable
 local string_format, table_concat, table_sort = string.format, table.concat, table.sort
 local coroutine_create, coroutine_resume, coroutine_yield, coroutine_status =
   coroutine.create, coroutine.resume, coroutine.yield, coroutine.status
@@ -61,10 +62,18 @@ local function raise_at(path, fmt, ...)
   raise(path .. ": " .. string_format(fmt, ...))
 end
 
+-- tostring that cannot raise: an error object's __tostring may itself raise or return a
+-- non-string.
+local function safe_tostring(v)
+  local ok, text = pcall(tostring, v)
+  if ok and type(text) == "string" then return text end
+  return "(an error object of type " .. type(v) .. ")"
+end
+
 -- Turns anything caught at the API edge into the message to raise.
 local function message_of(e)
   if getmetatable(e) == GologError then return e.msg end
-  local text = tostring(e)
+  local text = safe_tostring(e)
   if text:find("stack overflow", 1, true) then return "golog: host stack exhausted" end
   return "golog: internal error: " .. text
 end
@@ -227,7 +236,7 @@ local function call_axiom(origin, env, fn, ...)
   axiom_env = saved_env
   if not results[1] then
     local e = results[2]
-    local text = getmetatable(e) == GologError and e.msg or tostring(e)
+    local text = getmetatable(e) == GologError and e.msg or safe_tostring(e)
     raise(origin .. ": " .. text)
   end
   return results[2]
@@ -1171,11 +1180,12 @@ end
 function Machine:set_path(i, action)
   local args = {}
   for j = 1, #action.args do args[j] = action.args[j] end
-  self.path[i] = { action.name, args }
+  -- Raw writes: an axiom may have set a metatable on the table it was handed (rule 22).
+  rawset(self.path, i, { action.name, args })
 end
 
 function Machine:truncate_path(len)
-  for i = len + 1, self.path_len do self.path[i] = nil end
+  for i = len + 1, self.path_len do rawset(self.path, i, nil) end
   self.path_len = len
 end
 

@@ -8,6 +8,7 @@
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit.
 #  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
 #  5. The benchmarks' smoke run: every workload at a small size, results checked, no timing.
+#  6. A short run of the lowering fuzz target (scripts/fuzz-smoke.sh), when cargo-fuzz is there.
 #
 # A stock interpreter or tool that is missing is reported as SKIPPED, never as passed; with
 # GOLOG_REQUIRE_ALL_HOSTS=1 (CI) it is a failure. PROPTEST_CASES sets the number of
@@ -67,6 +68,12 @@ fi
 
 echo "== benchmarks smoke run"
 bash benches/smoke.sh
+
+echo "== fuzz smoke run (the lowering target, ${FUZZ_TIME:-60} s)"
+fuzz_log=$(mktemp)
+bash scripts/fuzz-smoke.sh | tee "$fuzz_log"
+if grep -q "^fuzz: SKIPPED" "$fuzz_log"; then skip "fuzz ($(grep -m1 '^fuzz: SKIPPED' "$fuzz_log"))"; fi
+rm -f "$fuzz_log"
 
 if [ "${#skipped[@]}" -gt 0 ]; then
   echo "test-all: done, SKIPPED: ${skipped[*]}"
