@@ -3,7 +3,8 @@
 #
 #  1. cargo test: unit and integration tests under the embedded Lua 5.4, among them the compat
 #     corpus on both backends, the differential property tests and the hostile-input suite.
-#  2. The differential property tests again under embedded Lua 5.1 and LuaJIT builds.
+#  2. The hostile-input suite again on an unoptimized build, and the differential property
+#     tests again under embedded Lua 5.1 and LuaJIT builds.
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit.
 #  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
@@ -32,6 +33,9 @@ skip() {
 
 echo "== cargo test (embedded Lua 5.4)"
 cargo test
+
+echo "== hostile-input suite on an unoptimized build (opt-level 0: the largest stack frames)"
+CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --target-dir target/test-opt0 --test hostile
 
 for host in lua51 luajit; do
   echo "== differential property tests (embedded $host)"

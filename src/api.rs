@@ -15,7 +15,7 @@ use mlua::{Lua, MultiValue, Table, Value};
 use crate::error::{Error, Result};
 use crate::eval::{Limits, Machine};
 use crate::formula::{check, Ctx};
-use crate::lower::{describe, helper_env, read_opts, Lowerer};
+use crate::lower::{describe, helper_env, read_opts, with_stack, Lowerer};
 use crate::lua_host::{Active, LuaHost, Running, Shared};
 use crate::situation::{NodeId, ROOT};
 use crate::term::{Interner, Term};
@@ -204,9 +204,11 @@ fn arg(args: &MultiValue, i: usize) -> Value {
     args.get(i).cloned().unwrap_or(Value::Nil)
 }
 
-/// Runs an entry point: `true, results...` or `false, message`, never a panic.
+/// Runs an entry point: `true, results...` or `false, message`, never a panic. Axioms may
+/// call `holds`/`has_fval` which call axioms again, each level through here, so each level
+/// makes sure of its stack first (`with_stack`, as the lowering does).
 fn entry(lua: &Lua, body: impl FnOnce() -> Result<Vec<Value>>) -> mlua::Result<MultiValue> {
-    let outcome = catch_unwind(AssertUnwindSafe(body));
+    let outcome = with_stack(|| catch_unwind(AssertUnwindSafe(body)));
     let mut values = Vec::new();
     match outcome {
         Ok(Ok(results)) => {

@@ -212,6 +212,16 @@ struct Scope {
     vars: Vec<Var>,
 }
 
+/// Runs one level of the lowering recursion with enough stack for it. The recursion is
+/// bounded by the nesting limit (200 levels), but an unoptimized build spends over 10 KiB a
+/// level, more than a 2 MiB thread (a test thread, or a robot's worker) holds; `stacker`
+/// moves the rest of the recursion to a heap-allocated segment when less than 128 KiB is
+/// left, so no build overflows its stack before the limit's error. The API's entry points
+/// use it too (`api::entry`).
+pub(crate) fn with_stack<R>(f: impl FnOnce() -> R) -> R {
+    stacker::maybe_grow(128 * 1024, 4 * 1024 * 1024, f)
+}
+
 impl Scope {
     fn get(&self, name: StrId) -> Option<(Slot, bool)> {
         self.vars
@@ -888,6 +898,10 @@ impl<'a> Lowerer<'a> {
 
     /// A program or a statement (SPEC §8: which one a table is).
     fn body(&mut self, t: &Value, scope: &Scope, path: &str, depth: usize) -> Result<StmtId> {
+        with_stack(|| self.body_here(t, scope, path, depth))
+    }
+
+    fn body_here(&mut self, t: &Value, scope: &Scope, path: &str, depth: usize) -> Result<StmtId> {
         let Value::Table(table) = t else {
             return Err(Error::at(
                 path,
@@ -1479,6 +1493,16 @@ impl<'a> Lowerer<'a> {
     }
 
     fn formula(&mut self, x: &Value, scope: &Scope, path: &str, depth: usize) -> Result<Lowered> {
+        with_stack(|| self.formula_here(x, scope, path, depth))
+    }
+
+    fn formula_here(
+        &mut self,
+        x: &Value,
+        scope: &Scope,
+        path: &str,
+        depth: usize,
+    ) -> Result<Lowered> {
         if let Value::Boolean(b) = x {
             return Ok((
                 self.program.push_formula(Formula::Const(*b), path),
