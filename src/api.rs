@@ -12,6 +12,7 @@ use std::rc::Rc;
 
 use mlua::{Lua, MultiValue, Table, Value};
 
+use crate::ast::Program;
 use crate::error::{Error, Result};
 use crate::eval::{Limits, Machine};
 use crate::formula::{check, Ctx};
@@ -419,36 +420,26 @@ fn holds_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
             )?)]);
         }
     }
-    let Fresh {
-        axioms,
-        env,
-        mut interner,
-    } = fresh(lua, env)?;
-    let mut lowerer = Lowerer::new(lua, env.clone(), axioms.clone(), &mut interner, true);
-    let start = lowerer.read_situation(&s, "s")?;
-    let (formula, frame) = lowerer.condition_public(&f, "formula")?;
-    let (program, domain) = lowerer.into_parts();
-    let world = Rc::new(World::new(Rc::new(domain), interner));
-    let node = grow(&world, start);
-    let host = Rc::new(LuaHost::new(lua, axioms, env, false, shared.clone())?);
-    let _running = Running::start(
+    in_fresh_world(
+        lua,
         &shared,
-        Active {
-            world: world.clone(),
-            host: host.clone(),
+        env,
+        &s,
+        |lowerer| lowerer.condition_public(&f, "formula"),
+        |program, world, host, node, (formula, frame)| {
+            let ctx = Ctx {
+                program,
+                world,
+                host,
+            };
+            Ok(vec![Value::Boolean(check(
+                formula,
+                node,
+                &vec![None; frame],
+                ctx,
+            )?)])
         },
-    );
-    let ctx = Ctx {
-        program: &program,
-        world: &world,
-        host: &*host,
-    };
-    Ok(vec![Value::Boolean(check(
-        formula,
-        node,
-        &vec![None; frame],
-        ctx,
-    )?)])
+    )
 }
 
 fn has_fval_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
@@ -476,26 +467,48 @@ fn has_fval_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
             return answer(lua, world, &active.host, node, query);
         }
     }
+    in_fresh_world(
+        lua,
+        &shared,
+        env,
+        &s,
+        |lowerer| lowerer.atom_query(&atom),
+        |_, world, host, node, query| answer(lua, world, host, node, query),
+    )
+}
+
+/// A top-level `holds`/`has_fval` (on a situation table no running axiom was handed): reads
+/// `s` and what `read` lowers into a fresh world whose declarations are read as they are
+/// named, then runs `answer_with` in it while it is the active call, so that helpers called
+/// by its axioms find it.
+fn in_fresh_world<Q, R>(
+    lua: &Lua,
+    shared: &Rc<Shared>,
+    env: Table,
+    s: &Value,
+    read: impl FnOnce(&mut Lowerer<'_>) -> Result<Q>,
+    answer_with: impl FnOnce(&Program, &World, &LuaHost, NodeId, Q) -> Result<R>,
+) -> Result<R> {
     let Fresh {
         axioms,
         env,
         mut interner,
     } = fresh(lua, env)?;
     let mut lowerer = Lowerer::new(lua, env.clone(), axioms.clone(), &mut interner, true);
-    let start = lowerer.read_situation(&s, "s")?;
-    let query = lowerer.atom_query(&atom)?;
-    let (_, domain) = lowerer.into_parts();
+    let start = lowerer.read_situation(s, "s")?;
+    let query = read(&mut lowerer)?;
+    let (program, domain) = lowerer.into_parts();
     let world = Rc::new(World::new(Rc::new(domain), interner));
     let node = grow(&world, start);
     let host = Rc::new(LuaHost::new(lua, axioms, env, false, shared.clone())?);
     let _running = Running::start(
-        &shared,
+        shared,
         Active {
             world: world.clone(),
             host: host.clone(),
         },
     );
-    answer(lua, &world, &host, node, query)
+    answer_with(&program, &world, &host, node, query)
 }
 
 /// `has_fval`'s result: a boolean when no argument is free, else the matching tuples.
