@@ -1412,17 +1412,30 @@ local function prepare(program, s, opts, fname)
   return new_machine(domain, root, start, limits)
 end
 
+-- A public function: runs `impl` protected and raises its error at the caller's position.
+-- `two_results` for Do (s2, failure); the others return exactly one value.
+local function public(impl, two_results)
+  if two_results then
+    return function(...)
+      local ok, a, b = pcall(impl, ...)
+      if not ok then rethrow(a) end
+      return a, b
+    end
+  end
+  return function(...)
+    local ok, a = pcall(impl, ...)
+    if not ok then rethrow(a) end
+    return a
+  end
+end
+
 local function do_search(program, s, opts)
   local machine = prepare(program, s, opts, "Do")
   if machine:run() then return situation_table(machine.node), false end
   return situation_table(machine.best), true
 end
 
-function M.Do(program, s, opts)
-  local ok, s2, failure = pcall(do_search, program, s, opts)
-  if not ok then rethrow(s2) end
-  return s2, failure
-end
+M.Do = public(do_search, true)
 
 function M.solutions(program, s, opts)
   local ok, machine = pcall(prepare, program, s, opts, "solutions")
@@ -1471,11 +1484,7 @@ local function holds_impl(f, s, opts)
   return holds_once(formula, {}, { node = node, axiom_env = nil }) and true or false
 end
 
-function M.holds(f, s, opts)
-  local ok, result = pcall(holds_impl, f, s, opts)
-  if not ok then rethrow(result) end
-  return result
-end
+M.holds = public(holds_impl)
 
 local function has_fval_impl(atom, s, opts)
   if type(atom) ~= "table" then
@@ -1527,11 +1536,7 @@ local function has_fval_impl(atom, s, opts)
   return matches
 end
 
-function M.has_fval(atom, s, opts)
-  local ok, result = pcall(has_fval_impl, atom, s, opts)
-  if not ok then rethrow(result) end
-  return result
-end
+M.has_fval = public(has_fval_impl)
 
 -- {{-- Helpers: Set, Retract, Member (SPEC §10, §15 rule 30)
 
@@ -1563,11 +1568,7 @@ local function set_impl(list)
   return set
 end
 
-function M.Set(list)
-  local ok, result = pcall(set_impl, list)
-  if not ok then rethrow(result) end
-  return result
-end
+M.Set = public(set_impl)
 
 local function retract_impl(v, list)
   if list == nil or list == false then return {} end
@@ -1586,11 +1587,7 @@ local function retract_impl(v, list)
   return list
 end
 
-function M.Retract(v, list)
-  local ok, result = pcall(retract_impl, v, list)
-  if not ok then rethrow(result) end
-  return result
-end
+M.Retract = public(retract_impl)
 
 local function member_impl(v, list)
   if list == nil or list == false then return false end
@@ -1604,11 +1601,7 @@ local function member_impl(v, list)
   return false
 end
 
-function M.Member(v, list)
-  local ok, result = pcall(member_impl, v, list)
-  if not ok then rethrow(result) end
-  return result
-end
+M.Member = public(member_impl)
 
 -- }}
 
