@@ -26,6 +26,8 @@ use mlua::{Lua, Table, Value};
 /// paper's globals are set).
 pub struct Golog {
     lua: Lua,
+    /// The module's `Do`, fetched once.
+    do_function: mlua::Function,
 }
 
 /// An argument of an action, as the domain gave it.
@@ -56,8 +58,9 @@ impl Golog {
     /// A new Lua state (the standard libraries) with golog registered.
     pub fn new() -> mlua::Result<Golog> {
         let lua = Lua::new();
-        crate::api::register(&lua)?;
-        Ok(Golog { lua })
+        let module = crate::api::register(&lua)?;
+        let do_function = module.get("Do")?;
+        Ok(Golog { lua, do_function })
     }
 
     /// The Lua state, to define a domain or call `Do` directly.
@@ -104,14 +107,7 @@ impl Golog {
     }
 
     fn run_value(&self, program: Value) -> mlua::Result<Execution> {
-        let golog: Table = self
-            .lua
-            .globals()
-            .get::<Table>("package")?
-            .get::<Table>("loaded")?
-            .get("golog")?;
-        let do_function: mlua::Function = golog.get("Do")?;
-        let (situation, failure): (Table, bool) = do_function.call((program, Value::Nil))?;
+        let (situation, failure): (Table, bool) = self.do_function.call((program, Value::Nil))?;
         let mut actions = Vec::new();
         for action in situation.sequence_values::<Table>() {
             let action = action?;
