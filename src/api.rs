@@ -16,8 +16,10 @@ use crate::ast::Program;
 use crate::error::{Error, Result};
 use crate::eval::{Limits, Machine};
 use crate::formula::{check, Ctx};
-use crate::lower::{describe, helper_env, read_opts, with_stack, Lowerer};
+use crate::lower::{atom_query_in, describe, helper_env, read_opts, with_stack, Lowerer};
+use crate::lowering_cache::Lowered;
 use crate::lua_host::{Active, LuaHost, Running, Shared};
+use crate::read_log::{unrecorded, Recording};
 use crate::situation::{NodeId, ROOT};
 use crate::term::{Interner, Term};
 use crate::world::World;
@@ -26,8 +28,8 @@ use crate::world::World;
 /// caller's position, and the pcall helper through which axioms are called.
 const WRAPPERS: &str = r##"
 local raw = ...
-local error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable =
-  error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable
+local error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable, next =
+  error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable, next
 local rawlen = rawlen or function(t) return #t end
 local function wrap1(f)
   return function(...)
@@ -52,7 +54,32 @@ M.solutions = function(...)
   end
 end
 M.holds = wrap1(raw.holds)
-M.has_fval = wrap1(raw.has_fval)
+-- has_fval's tuples come back flat (`true, nil, k, terms...`); built here into new tables.
+local has_fval_raw = raw.has_fval
+local function has_fval_result(ok, value, k, ...)
+  if not ok then error(value, 3) end
+  if k == nil then return value end
+  local flat, list, n = { ... }, {}, select("#", ...)
+  if k == 1 then
+    for i = 1, n do list[i] = { flat[i] } end
+  elseif k == 2 then
+    local j = 0
+    for i = 1, n, 2 do j = j + 1; list[j] = { flat[i], flat[i + 1] } end
+  else
+    local j = 0
+    for i = 1, n, k do
+      local t = {}
+      for m = 1, k do t[m] = flat[i + m - 1] end
+      j = j + 1
+      list[j] = t
+    end
+  end
+  return list
+end
+M.has_fval = function(...)
+  local result = has_fval_result(has_fval_raw(...))
+  return result
+end
 
 -- Set, Retract, Member (SPEC §10, §15 rule 30) run in Lua: they are called from the
 -- domain's own Lua code, element by element, where a crossing into Rust would cost more
@@ -145,6 +172,37 @@ function helpers.invoke(f, ...)
   local ok, r = pcall(f, ...)
   if ok then return true, r end
   return false, tostring(r)
+end
+-- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
+-- reads as records of four slots). 1: rawget gave a string, boolean, function or nil (for
+-- those ~= is raw); 2: gave a table (compared raw: __eq must not decide); 3: gave a number
+-- (the same subtype and sign of zero too); 4: raw length; 5: number of keys; 6: env read.
+local mtype = math.type or function() return nil end
+function helpers.unchanged(reads, env)
+  for i = 1, reads.n, 4 do
+    local op, t, k, e = reads[i], reads[i + 1], reads[i + 2], reads[i + 3]
+    if op == 1 then
+      if rawget(t, k) ~= e then return false end
+    elseif op == 2 then
+      if not rawequal(rawget(t, k), e) then return false end
+    elseif op == 3 then
+      local v = rawget(t, k)
+      if v ~= e or mtype(v) ~= mtype(e) or (v == 0 and 1 / v ~= 1 / e) then return false end
+    elseif op == 4 then
+      if rawlen(t) ~= k then return false end
+    elseif op == 5 then
+      local count = 0
+      for _ in next, t do count = count + 1 end
+      if count ~= k then return false end
+    else
+      local v = env[k]
+      if not rawequal(v, e) or (type(v) == "number" and
+          (mtype(v) ~= mtype(e) or (v == 0 and 1 / v ~= 1 / e))) then
+        return false
+      end
+    end
+  end
+  return true
 end
 -- Appends to `acc` the tuples of `arity` terms given flat (prev, built in chunks).
 function helpers.build(acc, arity, ...)
@@ -262,28 +320,65 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
     let s = arg(args, 1);
     table_or_nil(&s, 2, fname)?;
     let opts = read_opts(lua, &arg(args, 2), fname, 3)?;
-    let axioms = lua.create_table().map_err(host)?;
-    let mut interner = Interner::default();
-    let mut lowerer = Lowerer::new(lua, opts.env.clone(), axioms.clone(), &mut interner, false);
-    let bodies = lowerer.read_domain()?;
-    let start = lowerer.read_situation(&s, "s")?;
-    let (root, frame_size) = lowerer.lower_all(&program, bodies)?;
-    let (program, domain) = lowerer.into_parts();
-    let world = Rc::new(World::new(Rc::new(domain), interner));
+    let Value::Table(program_table) = &program else {
+        unreachable!("checked above")
+    };
+    let (lowered, start) = match shared.lowerings.find(lua, program_table, &opts.env)? {
+        Some(mut lowered) => {
+            let start = {
+                let mut lowerer = Lowerer::fixed(lua, &lowered.domain, &mut lowered.interner);
+                lowerer.read_situation(&s, "s")?
+            };
+            (lowered, start)
+        }
+        None => {
+            let recording = Recording::start();
+            let axioms = lua.create_table().map_err(host)?;
+            let mut interner = Interner::default();
+            let mut lowerer =
+                Lowerer::new(lua, opts.env.clone(), axioms.clone(), &mut interner, false);
+            let bodies = lowerer.read_domain()?;
+            let start = unrecorded(|| lowerer.read_situation(&s, "s"))?;
+            let (root, frame_size) = lowerer.lower_all(&program, bodies)?;
+            let value_initially = lowerer.take_value_initially();
+            let (program_arena, domain) = lowerer.into_parts();
+            let reads = recording.finish();
+            let lowered = Lowered {
+                program: Rc::new(program_arena),
+                domain: Rc::new(domain),
+                interner,
+                axioms,
+                root,
+                frame_size,
+                value_initially,
+            };
+            shared.lowerings.keep(
+                lua,
+                program_table.clone(),
+                opts.env.clone(),
+                reads,
+                lowered.clone(),
+            )?;
+            (lowered, start)
+        }
+    };
+    let Lowered {
+        program,
+        domain,
+        interner,
+        axioms,
+        root,
+        frame_size,
+        ..
+    } = lowered;
+    let world = Rc::new(World::new(domain, interner));
     let start_node = grow(&world, start);
     let host = Rc::new(LuaHost::new(lua, axioms, opts.env, true, shared)?);
     let limits = Limits {
         max_steps: opts.max_steps,
         max_depth: opts.max_depth,
     };
-    let machine = Machine::new(
-        Rc::new(program),
-        world,
-        root,
-        frame_size,
-        start_node,
-        limits,
-    );
+    let machine = Machine::new(program, world, root, frame_size, start_node, limits);
     Ok(Prepared { machine, host })
 }
 
@@ -461,8 +556,7 @@ fn has_fval_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
             let world = &active.world;
             let query = {
                 let mut interner = world.interner.borrow_mut();
-                let mut lowerer = Lowerer::fixed(lua, &world.domain, &mut interner);
-                lowerer.atom_query(&atom)?
+                atom_query_in(&atom, &world.domain, &mut interner)?
             };
             return answer(lua, world, &active.host, node, query);
         }
@@ -537,6 +631,20 @@ fn answer(
     if matching.is_empty() {
         return Ok(vec![Value::Boolean(false)]);
     }
+    let arity = matching[0].len();
+    if matching.len() * arity <= FLAT_RESULT_LIMIT {
+        // `nil, k, terms...`: the Lua wrapper builds the tuples, far cheaper than table
+        // operations from Rust.
+        let mut values = Vec::with_capacity(2 + matching.len() * arity);
+        values.push(Value::Nil);
+        values.push(Value::Integer(arity as i64));
+        for tuple in &matching {
+            for term in tuple.iter() {
+                values.push(LuaHost::term_value(lua, world, *term)?);
+            }
+        }
+        return Ok(values);
+    }
     let list = lua
         .create_table_with_capacity(matching.len(), 0)
         .map_err(self::host)?;
@@ -552,6 +660,10 @@ fn answer(
     }
     Ok(vec![Value::Table(list)])
 }
+
+/// The most terms a `has_fval` result passes to Lua as values (within every host's stack
+/// limits for a C function's results); a larger one is built as a table here.
+const FLAT_RESULT_LIMIT: usize = 2000;
 
 type Impl = fn(&Lua, &MultiValue) -> Result<Vec<Value>>;
 

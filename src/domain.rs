@@ -15,7 +15,7 @@ use crate::term::{StrId, Tuple};
 /// Index of an axiom function (or an `initially` value) in the host's axiom table.
 pub type AxiomId = u32;
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Fluent {
     pub name: StrId,
     pub arity: usize,
@@ -31,7 +31,7 @@ pub enum Initially {
     Value(Result<Vec<Tuple>>),
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Action {
     pub name: StrId,
     pub poss: AxiomId,
@@ -39,7 +39,7 @@ pub struct Action {
     pub effects: Vec<(FluentId, AxiomId)>,
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Proc {
     pub name: StrId,
     pub n_params: usize,
@@ -56,7 +56,7 @@ pub enum Named {
     Proc(ProcId),
 }
 
-#[derive(Default, Debug)]
+#[derive(Default, Debug, Clone)]
 pub struct Domain {
     pub fluents: Vec<Fluent>,
     pub actions: Vec<Action>,

@@ -18,6 +18,7 @@ use mlua::{Lua, Table, Value};
 use crate::ast::{CmpOp, Cond, Formula, FormulaId, Operand, Program, Slot, Stmt, StmtId};
 use crate::domain::{Action, AxiomId, Domain, Fluent, Initially, Named, Proc};
 use crate::error::{Error, Result};
+use crate::read_log::{self, Key, Read};
 use crate::term::{Interner, StrId, Term};
 
 pub const MAX_NESTING: usize = 200;
@@ -99,17 +100,58 @@ fn cycle_error(path: &str) -> Error {
     Error::at(path, "cycle: a table contains itself")
 }
 
+// Every table read below goes through these functions, which note it in the read log while
+// `Do` or `solutions` lowers (`read_log.rs`: how a later call reuses the lowering).
+
 fn raw(t: &Table, i: usize) -> Result<Value> {
-    t.raw_get(i).map_err(host)
+    let value: Value = t.raw_get(i).map_err(host)?;
+    read_log::note(|| Read::Get(t.clone(), Key::Int(i), value.clone()));
+    Ok(value)
 }
 
 fn raw_field(t: &Table, key: &str) -> Result<Value> {
-    t.raw_get(key).map_err(host)
+    let value: Value = t.raw_get(key).map_err(host)?;
+    read_log::note(|| Read::Get(t.clone(), Key::Str(key.as_bytes().to_vec()), value.clone()));
+    Ok(value)
+}
+
+fn raw_bytes_field(lua: &Lua, t: &Table, key: &[u8]) -> Result<Value> {
+    let value: Value = t
+        .raw_get(lua.create_string(key).map_err(host)?)
+        .map_err(host)?;
+    read_log::note(|| Read::Get(t.clone(), Key::Str(key.to_vec()), value.clone()));
+    Ok(value)
+}
+
+fn raw_len(t: &Table) -> usize {
+    let n = t.raw_len();
+    read_log::note(|| Read::Len(t.clone(), n));
+    n
+}
+
+/// Every key and value of a table, in `next` order.
+fn raw_pairs(t: &Table) -> Result<Vec<(Value, Value)>> {
+    let mut pairs = Vec::new();
+    for pair in t.pairs::<Value, Value>() {
+        pairs.push(pair.map_err(host)?);
+    }
+    read_log::note(|| Read::Count(t.clone(), pairs.len()));
+    for (key, value) in &pairs {
+        read_log::note(|| Read::Get(t.clone(), Key::Value(key.clone()), value.clone()));
+    }
+    Ok(pairs)
+}
+
+/// `env[name]`, with ordinary indexing (SPEC §15 rule 1).
+fn env_get(env: &Table, name: &str) -> Result<Value> {
+    let value: Value = env.get(name).map_err(host)?;
+    read_log::note(|| Read::Env(name.to_string(), value.clone()));
+    Ok(value)
 }
 
 /// The raw length of a list, after checking that none of its elements is nil.
 fn check_list(t: &Table, path: &str) -> Result<usize> {
-    let n = t.raw_len();
+    let n = raw_len(t);
     for i in 1..=n {
         if raw(t, i)?.is_nil() {
             return Err(Error::at(format!("{path}[{i}]"), "nil in a list"));
@@ -124,6 +166,109 @@ fn expect_length(t: &Table, path: &str, low: usize, high: usize, shape: &str) ->
         return Err(Error::at(path, format!("{shape}, got {n} elements")));
     }
     Ok(n)
+}
+
+/// A fluent's `initially` given as a value, checked and read (its error is kept, to be raised
+/// when the value is first needed: SPEC §15 rule 20).
+pub fn initial_value(
+    lua: &Lua,
+    value: &Value,
+    arity: usize,
+    fluent_name: &str,
+    interner: &mut Interner,
+) -> Result<Result<Vec<crate::term::Tuple>>> {
+    let where_ = format!("fluent {fluent_name}: value");
+    let helpers: Table = lua.named_registry_value("golog.helpers").map_err(host)?;
+    let flatten: mlua::Function = helpers.raw_get("flatten").map_err(host)?;
+    let cell = std::cell::RefCell::new(std::mem::take(interner));
+    let result = crate::lua_host::read_value(&flatten, value, arity, &where_, &cell, &|_| None);
+    *interner = cell.into_inner();
+    Ok(result)
+}
+
+/// `has_fval`'s atom against a domain already read (a running search's): the fluent and
+/// the arguments, `None` where free (SPEC §10, §15 rule 24).
+pub fn atom_query_in(
+    atom: &Table,
+    domain: &Domain,
+    interner: &mut Interner,
+) -> Result<(u32, Vec<Option<Term>>)> {
+    let (len, name) = atom_name(atom, interner)?;
+    let Some(Named::Fluent(fluent)) = domain.lookup(name) else {
+        return Err(unknown_fluent(&interner.text(name)));
+    };
+    let k = domain.fluents[fluent as usize].arity;
+    let args = atom_args(atom, len, k, name, interner)?;
+    Ok((fluent, args))
+}
+
+fn unknown_fluent(name: &str) -> Error {
+    Error::at(
+        "atom[1]",
+        format!("unknown fluent '{name}' (not in D_fluents)"),
+    )
+}
+
+/// An atom's length (1 or 2) and fluent name.
+fn atom_name(atom: &Table, interner: &mut Interner) -> Result<(usize, StrId)> {
+    let len = expect_length(atom, "atom", 1, 2, "an atom is {F, {args}}")?;
+    match raw(atom, 1)? {
+        Value::String(s) => Ok((len, interner.intern(&s.as_bytes()))),
+        other => Err(Error::at(
+            "atom[1]",
+            format!("a fluent name must be a string, got {}", describe(&other)),
+        )),
+    }
+}
+
+/// An atom's `k` arguments, `None` where nil (free); a non-nil element beyond `k` is an error.
+fn atom_args(
+    atom: &Table,
+    len: usize,
+    k: usize,
+    name: StrId,
+    interner: &mut Interner,
+) -> Result<Vec<Option<Term>>> {
+    let args_value = if len == 2 { raw(atom, 2)? } else { Value::Nil };
+    let mut args = vec![None; k];
+    match args_value {
+        Value::Nil => {}
+        Value::Table(t) => {
+            for pair in t.pairs::<Value, Value>() {
+                let (key, value) = pair.map_err(host)?;
+                if let Some(i) = integer_value(&key) {
+                    if i >= 1 && i as usize > k && !value.is_nil() {
+                        return Err(Error::at(
+                            format!("atom[2][{}]", show_value(&key)),
+                            format!("fluent '{}' has arity {k}", interner.text(name)),
+                        ));
+                    }
+                }
+            }
+            for (i, slot) in args.iter_mut().enumerate() {
+                let v = raw(&t, i + 1)?;
+                if v.is_nil() {
+                    continue;
+                }
+                match to_term(&v, interner) {
+                    Some(term) => *slot = Some(term),
+                    None => {
+                        return Err(Error::at(
+                            format!("atom[2][{}]", i + 1),
+                            format!("not a term ({})", describe(&v)),
+                        ))
+                    }
+                }
+            }
+        }
+        other => {
+            return Err(Error::at(
+                "atom[2]",
+                format!("arguments must be a list, got {}", describe(&other)),
+            ))
+        }
+    }
+    Ok(args)
 }
 
 /// `opts` of `Do`/`solutions` (SPEC §9, §15 rules 5, 25-27).
@@ -290,6 +435,8 @@ pub struct Lowerer<'a> {
     frame_size: usize,
     /// The names and slots a `some` formula binds, for `if`/`while` witnesses.
     some_vars: AHashMap<FormulaId, Vec<(StrId, Slot)>>,
+    /// The fluents whose `initially` is a value (not a function), with that value.
+    value_initially: Vec<(u32, Value)>,
 }
 
 /// The domain a lowering fills or reads.
@@ -338,6 +485,7 @@ impl<'a> Lowerer<'a> {
             frame: 0,
             frame_size: 0,
             some_vars: AHashMap::default(),
+            value_initially: Vec::new(),
         }
     }
 
@@ -358,6 +506,11 @@ impl<'a> Lowerer<'a> {
             DomainRef::Borrowed(_) => Domain::default(),
         };
         (self.program, domain)
+    }
+
+    /// The fluents whose `initially` is a value, with that value (for the lowering cache).
+    pub fn take_value_initially(&mut self) -> Vec<(u32, Value)> {
+        std::mem::take(&mut self.value_initially)
     }
 
     pub fn domain(&self) -> &Domain {
@@ -394,7 +547,7 @@ impl<'a> Lowerer<'a> {
     // =====================================================================
 
     fn read_set(&mut self, set_name: &str) -> Result<Vec<(Vec<u8>, StrId)>> {
-        let set: Value = self.env()?.get(set_name).map_err(host)?;
+        let set: Value = env_get(self.env()?, set_name)?;
         let set = match set {
             Value::Nil => return Ok(Vec::new()),
             Value::Table(t) => t,
@@ -406,8 +559,7 @@ impl<'a> Lowerer<'a> {
             }
         };
         let mut names = Vec::new();
-        for pair in set.pairs::<Value, Value>() {
-            let (key, value) = pair.map_err(host)?;
+        for (key, value) in raw_pairs(&set)? {
             let Value::String(key_string) = &key else {
                 return Err(Error::at(
                     format!("{set_name}[{}]", show_value(&key)),
@@ -439,7 +591,7 @@ impl<'a> Lowerer<'a> {
                 format!("'{name}' is a keyword and cannot be declared"),
             ));
         }
-        let t: Value = self.env()?.get(name).map_err(host)?;
+        let t: Value = env_get(self.env()?, name)?;
         match t {
             Value::Nil => Err(Error::at(path, format!("no table named '{name}'"))),
             Value::Table(t) => Ok((t, path)),
@@ -472,31 +624,21 @@ impl<'a> Lowerer<'a> {
             Value::Nil => return Err(Error::at(path, "missing initially")),
             Value::Function(_) => Initially::Function(self.store_axiom(initially_value)?),
             value => {
-                let where_ = format!("fluent {text}: value");
-                let helpers: Table = self
-                    .lua
-                    .named_registry_value("golog.helpers")
-                    .map_err(host)?;
-                let flatten: mlua::Function = helpers.raw_get("flatten").map_err(host)?;
-                let interner = std::cell::RefCell::new(std::mem::take(self.interner));
-                let result = crate::lua_host::read_value(
-                    &flatten,
+                let fluent = self.domain.get().fluents.len() as u32;
+                self.value_initially.push((fluent, value.clone()));
+                Initially::Value(initial_value(
+                    self.lua,
                     &value,
                     arity,
-                    &where_,
-                    &interner,
-                    &|_| None,
-                );
-                *self.interner = interner.into_inner();
-                Initially::Value(result)
+                    &text,
+                    self.interner,
+                )?)
             }
         };
         let fluent = self.domain.get().fluents.len() as u32;
         let mut effects = Vec::new();
         for (action, action_name) in actions {
-            let effect = t
-                .raw_get::<Value>(self.lua.create_string(action_name).map_err(host)?)
-                .map_err(host)?;
+            let effect = raw_bytes_field(self.lua, &t, action_name)?;
             match effect {
                 Value::Nil => {}
                 Value::Function(_) => effects.push((*action, self.store_axiom(effect)?)),
@@ -575,8 +717,7 @@ impl<'a> Lowerer<'a> {
         if body.is_nil() {
             return Err(Error::at(format!("{path}[2]"), "missing body"));
         }
-        for pair in t.pairs::<Value, Value>() {
-            let (key, _) = pair.map_err(host)?;
+        for (key, _) in raw_pairs(&t)? {
             if let Some(k) = integer_value(&key) {
                 if k >= 3 {
                     return Err(Error::at(
@@ -650,7 +791,7 @@ impl<'a> Lowerer<'a> {
 
     /// Whether `name` is in the set `set_name` of env (Lazy mode).
     fn set_has(&self, set_name: &str, name: StrId) -> Result<bool> {
-        let set: Value = self.env()?.get(set_name).map_err(host)?;
+        let set: Value = env_get(self.env()?, set_name)?;
         let set = match set {
             Value::Nil => return Ok(false),
             Value::Table(t) => t,
@@ -722,7 +863,7 @@ impl<'a> Lowerer<'a> {
                     ("D_act", "action"),
                     ("D_proc", "proc"),
                 ] {
-                    let set: Value = self.env()?.get(set_name).map_err(host)?;
+                    let set: Value = env_get(self.env()?, set_name)?;
                     if let Value::Table(set) = set {
                         let key = self
                             .lua
@@ -914,7 +1055,7 @@ impl<'a> Lowerer<'a> {
         match raw(table, 1)? {
             Value::String(_) => self.statement(table, scope, path, depth),
             Value::Table(_) => self.program_list(table, scope, path, depth),
-            Value::Nil if table.raw_len() == 0 => self.program_list(table, scope, path, depth),
+            Value::Nil if raw_len(table) == 0 => self.program_list(table, scope, path, depth),
             Value::Nil => Err(Error::at(format!("{path}[1]"), "nil in a list")),
             other => Err(Error::at(
                 path,
@@ -1430,65 +1571,12 @@ impl<'a> Lowerer<'a> {
     /// The fluent and arguments of a `has_fval` atom (SPEC §10, §15 rule 24): `None` for a
     /// free argument.
     pub fn atom_query(&mut self, atom: &Table) -> Result<(u32, Vec<Option<Term>>)> {
-        let len = expect_length(atom, "atom", 1, 2, "an atom is {F, {args}}")?;
-        let name = match raw(atom, 1)? {
-            Value::String(s) => self.interner.intern(&s.as_bytes()),
-            other => {
-                return Err(Error::at(
-                    "atom[1]",
-                    format!("a fluent name must be a string, got {}", describe(&other)),
-                ))
-            }
-        };
+        let (len, name) = atom_name(atom, self.interner)?;
         let Some(fluent) = self.fluent_named(name)? else {
-            return Err(Error::at(
-                "atom[1]",
-                format!(
-                    "unknown fluent '{}' (not in D_fluents)",
-                    self.name_text(name)
-                ),
-            ));
+            return Err(unknown_fluent(&self.name_text(name)));
         };
         let k = self.domain.get().fluents[fluent as usize].arity;
-        let args_value = if len == 2 { raw(atom, 2)? } else { Value::Nil };
-        let mut args = vec![None; k];
-        match args_value {
-            Value::Nil => {}
-            Value::Table(t) => {
-                for pair in t.pairs::<Value, Value>() {
-                    let (key, value) = pair.map_err(host)?;
-                    if let Some(i) = integer_value(&key) {
-                        if i >= 1 && i as usize > k && !value.is_nil() {
-                            return Err(Error::at(
-                                format!("atom[2][{}]", show_value(&key)),
-                                format!("fluent '{}' has arity {k}", self.name_text(name)),
-                            ));
-                        }
-                    }
-                }
-                for (i, slot) in args.iter_mut().enumerate() {
-                    let v = raw(&t, i + 1)?;
-                    if v.is_nil() {
-                        continue;
-                    }
-                    match to_term(&v, self.interner) {
-                        Some(term) => *slot = Some(term),
-                        None => {
-                            return Err(Error::at(
-                                format!("atom[2][{}]", i + 1),
-                                format!("not a term ({})", describe(&v)),
-                            ))
-                        }
-                    }
-                }
-            }
-            other => {
-                return Err(Error::at(
-                    "atom[2]",
-                    format!("arguments must be a list, got {}", describe(&other)),
-                ))
-            }
-        }
+        let args = atom_args(atom, len, k, name, self.interner)?;
         Ok((fluent, args))
     }
 

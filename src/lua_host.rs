@@ -41,6 +41,8 @@ pub struct Shared {
     /// Per running axiom, the env its helpers default to (`None`: the global table).
     pub axiom_envs: RefCell<Vec<Option<Table>>>,
     pub active: RefCell<Vec<Active>>,
+    /// Lowerings kept for the next calls with the same program and env.
+    pub lowerings: crate::lowering_cache::LoweringCache,
 }
 
 impl Shared {

@@ -126,7 +126,7 @@ pub fn compare(a: Term, b: Term, interner: &Interner) -> Result<Ordering, String
 }
 
 /// Byte strings by id and ids by content. Grows during a call as values bring new strings.
-#[derive(Default)]
+#[derive(Default, Clone)]
 pub struct Interner {
     ids: AHashMap<Rc<[u8]>, StrId>,
     strings: Vec<Rc<[u8]>>,

@@ -1,0 +1,225 @@
+//! Reusing a lowering across `Do` and `solutions` calls while nothing it read has changed.
+//!
+//! SPEC §2 reads the sets and tables at every call, so a domain may change between calls; a
+//! robot's control loop calls `Do` with the same program and domain over and over. A call
+//! lowers with a [`read_log::Recording`] active; the reads it made (with what each saw) are
+//! kept as a flat Lua list, next to the lowered program and domain, under the program table
+//! and env of the call. The next call with the same program table and env replays the reads
+//! in one Lua function (`unchanged` in the helpers chunk of `api.rs`): when each read gives
+//! again what it gave (raw equality, the same number subtype, the same sign of zero), the
+//! lowering would be the same, and it is reused; otherwise the call lowers afresh.
+//!
+//! In: the reads of one lowering and its result. Out: that result again, or nothing. A
+//! table-valued `initially` is not part of what is reused: its contents are read again at
+//! every call (they may change in place). Invariant: only a lowering that succeeded is kept,
+//! at most [`CAPACITY`] of them, the most recently used first.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use ahash::AHashSet;
+use mlua::{Function, Lua, Table, Value};
+
+use crate::ast::{Program, StmtId};
+use crate::domain::{Domain, Initially};
+use crate::error::{Error, Result};
+use crate::lower::initial_value;
+use crate::read_log::{Key, Read};
+use crate::term::Interner;
+
+/// How many lowerings are kept (per Lua state).
+pub const CAPACITY: usize = 4;
+
+fn host(e: mlua::Error) -> Error {
+    Error::Host(e.to_string())
+}
+
+/// A lowering: what `Do` needs besides `s` and `opts`.
+#[derive(Clone)]
+pub struct Lowered {
+    pub program: Rc<Program>,
+    pub domain: Rc<Domain>,
+    /// The interner after lowering (each call searches with a copy).
+    pub interner: Interner,
+    /// The axiom functions, by `AxiomId`.
+    pub axioms: Table,
+    pub root: StmtId,
+    pub frame_size: usize,
+    /// The fluents whose `initially` is a value, with that value (read again at every call).
+    pub value_initially: Vec<(u32, Value)>,
+}
+
+struct Entry {
+    program: Table,
+    env: Table,
+    /// The reads, flat: see `encode`.
+    reads: Table,
+    lowered: Lowered,
+}
+
+#[derive(Default)]
+pub struct LoweringCache {
+    entries: RefCell<Vec<Entry>>,
+}
+
+impl LoweringCache {
+    /// The kept lowering of `program` in `env`, if nothing it read has changed; its
+    /// table-valued `initially` values are read again.
+    pub fn find(&self, lua: &Lua, program: &Table, env: &Table) -> Result<Option<Lowered>> {
+        let found = {
+            let entries = self.entries.borrow();
+            entries
+                .iter()
+                .position(|e| {
+                    e.program.to_pointer() == program.to_pointer()
+                        && e.env.to_pointer() == env.to_pointer()
+                })
+                .map(|i| (i, entries[i].reads.clone()))
+        };
+        let Some((index, reads)) = found else {
+            return Ok(None);
+        };
+        let unchanged: Function = helper(lua, "unchanged")?;
+        // Replaying may run env's metamethods, which may call back into golog: no borrow
+        // of the entries is held here.
+        let same: bool = unchanged.call((reads, env.clone())).map_err(host)?;
+        let mut entries = self.entries.borrow_mut();
+        if index >= entries.len() || entries[index].program.to_pointer() != program.to_pointer() {
+            return Ok(None);
+        }
+        if !same {
+            entries.remove(index);
+            return Ok(None);
+        }
+        let entry = entries.remove(index);
+        let lowered = entry.lowered.clone();
+        entries.insert(0, entry);
+        drop(entries);
+        Ok(Some(reread_values(lua, lowered)?))
+    }
+
+    /// Keeps a lowering made with the given reads.
+    pub fn keep(
+        &self,
+        lua: &Lua,
+        program: Table,
+        env: Table,
+        reads: Vec<Read>,
+        lowered: Lowered,
+    ) -> Result<()> {
+        let reads = encode(lua, reads)?;
+        let mut entries = self.entries.borrow_mut();
+        entries.retain(|e| {
+            e.program.to_pointer() != program.to_pointer() || e.env.to_pointer() != env.to_pointer()
+        });
+        entries.insert(
+            0,
+            Entry {
+                program,
+                env,
+                reads,
+                lowered,
+            },
+        );
+        entries.truncate(CAPACITY);
+        Ok(())
+    }
+}
+
+fn helper(lua: &Lua, name: &str) -> Result<Function> {
+    let helpers: Table = lua.named_registry_value("golog.helpers").map_err(host)?;
+    helpers.raw_get(name).map_err(host)
+}
+
+/// A kept lowering with its table-valued `initially` values read again.
+fn reread_values(lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
+    if lowered.value_initially.is_empty() {
+        return Ok(lowered);
+    }
+    let mut domain = (*lowered.domain).clone();
+    for (fluent, value) in &lowered.value_initially {
+        let decl = &mut domain.fluents[*fluent as usize];
+        let name = lowered.interner.text(decl.name);
+        decl.initially = Initially::Value(initial_value(
+            lua,
+            value,
+            decl.arity,
+            &name,
+            &mut lowered.interner,
+        )?);
+    }
+    lowered.domain = Rc::new(domain);
+    Ok(lowered)
+}
+
+/// The reads as one flat Lua list for `unchanged`, each read once, as records of four slots
+/// `op, table, key, value`: op 1, 2, 3 a raw get whose value is a string, boolean, function
+/// or nil (1), a table (2) or a number (3); op 4 a raw length (`key` is the length); op 5 a
+/// key count (`key` is the count); op 6 an env read (`table` unused, `key` the name). `n`
+/// holds the list's length (slots may be nil).
+fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
+    let list = lua
+        .create_table_with_capacity(reads.len() * 4, 1)
+        .map_err(host)?;
+    let mut seen_int: AHashSet<(usize, usize)> = AHashSet::default();
+    let mut seen_str: AHashSet<(usize, Vec<u8>)> = AHashSet::default();
+    let mut seen_len: AHashSet<(u8, usize)> = AHashSet::default();
+    let mut seen_env: AHashSet<String> = AHashSet::default();
+    let mut n = 0usize;
+    let mut record = |op: i64, t: Value, key: Value, value: Value| -> Result<()> {
+        for v in [Value::Integer(op), t, key, value] {
+            n += 1;
+            list.raw_set(n, v).map_err(host)?;
+        }
+        Ok(())
+    };
+    for read in reads {
+        match read {
+            Read::Get(t, key, value) => {
+                let p = t.to_pointer() as usize;
+                let key = match key {
+                    Key::Int(i) => {
+                        if !seen_int.insert((p, i)) {
+                            continue;
+                        }
+                        Value::Integer(i as i64)
+                    }
+                    Key::Str(bytes) => {
+                        if seen_str.contains(&(p, bytes.clone())) {
+                            continue;
+                        }
+                        let key = Value::String(lua.create_string(&bytes).map_err(host)?);
+                        seen_str.insert((p, bytes));
+                        key
+                    }
+                    Key::Value(key) => key,
+                };
+                let op = match value {
+                    Value::Table(_) => 2,
+                    Value::Integer(_) | Value::Number(_) => 3,
+                    _ => 1,
+                };
+                record(op, Value::Table(t), key, value)?;
+            }
+            Read::Len(t, len) => {
+                if seen_len.insert((4, t.to_pointer() as usize)) {
+                    record(4, Value::Table(t), Value::Integer(len as i64), Value::Nil)?;
+                }
+            }
+            Read::Count(t, count) => {
+                if seen_len.insert((5, t.to_pointer() as usize)) {
+                    record(5, Value::Table(t), Value::Integer(count as i64), Value::Nil)?;
+                }
+            }
+            Read::Env(name, value) => {
+                if !seen_env.insert(name.clone()) {
+                    continue;
+                }
+                let name = Value::String(lua.create_string(&name).map_err(host)?);
+                record(6, Value::Boolean(false), name, value)?;
+            }
+        }
+    }
+    list.raw_set("n", n).map_err(host)?;
+    Ok(list)
+}

@@ -1,0 +1,79 @@
+//! The reads a lowering makes of Lua tables, recorded while `Do` or `solutions` lowers, so
+//! that a later call with the same program and env can check in one pass that nothing it
+//! read has changed, and reuse the lowering (SPEC §2 re-reads the domain at every call).
+//!
+//! In: each raw read (`rawget`, raw length, a `next` walk) and each ordinary read of `env`
+//! that `lower.rs` makes while a [`Recording`] is active. Out: the list of [`Read`]s, each
+//! with what it saw. Invariant: every table read `lower.rs` makes during `read_domain` and
+//! `lower_all` goes through the functions here (no direct `raw_get`, `raw_len` or `pairs`
+//! there), so the log is complete: when every read gives again what it gave, the lowering
+//! would be the same.
+
+use std::cell::RefCell;
+
+use mlua::{Table, Value};
+
+/// A key of a raw read.
+pub enum Key {
+    Int(usize),
+    Str(Vec<u8>),
+    Value(Value),
+}
+
+/// One read and what it saw.
+pub enum Read {
+    /// `rawget(table, key)` gave the value.
+    Get(Table, Key, Value),
+    /// The raw length of the table.
+    Len(Table, usize),
+    /// The number of keys `next` finds in the table (their values are `Get`s).
+    Count(Table, usize),
+    /// `env[name]`, ordinary indexing, gave the value.
+    Env(String, Value),
+}
+
+thread_local! {
+    static LOG: RefCell<Option<Vec<Read>>> = const { RefCell::new(None) };
+}
+
+/// Notes a read if a recording is active; `read` builds it only then.
+pub fn note(read: impl FnOnce() -> Read) {
+    LOG.with(|log| {
+        if let Some(reads) = log.borrow_mut().as_mut() {
+            reads.push(read());
+        }
+    });
+}
+
+/// Records the reads made until [`Recording::finish`] or until dropped (then discarded).
+/// One recording at a time; starting one inside another keeps the outer one's reads apart.
+pub struct Recording {
+    outer: Option<Vec<Read>>,
+}
+
+impl Recording {
+    pub fn start() -> Recording {
+        let outer = LOG.with(|log| log.borrow_mut().replace(Vec::new()));
+        Recording { outer }
+    }
+
+    /// The reads made since the start.
+    pub fn finish(self) -> Vec<Read> {
+        LOG.with(|log| log.borrow_mut().take()).unwrap_or_default()
+    }
+}
+
+impl Drop for Recording {
+    fn drop(&mut self) {
+        let outer = self.outer.take();
+        LOG.with(|log| *log.borrow_mut() = outer);
+    }
+}
+
+/// Runs `f` without recording its reads (the situation `s`, read at every call anyway).
+pub fn unrecorded<R>(f: impl FnOnce() -> R) -> R {
+    let saved = LOG.with(|log| log.borrow_mut().take());
+    let result = f();
+    LOG.with(|log| *log.borrow_mut() = saved);
+    result
+}

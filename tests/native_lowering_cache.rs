@@ -1,0 +1,238 @@
+//! The lowering cache (src/lowering_cache.rs): a `Do` after the domain or program changed
+//! in any way the lowering reads must give what a fresh Lua state gives (SPEC §2: the sets
+//! and tables are read at every call). Each case changes one thing between two calls of
+//! `Do` with the same program table; the second call's outcome (trace and failure flag, or
+//! the error) must equal the outcome in a state where the change was made before any call,
+//! and must differ from the first call's outcome (so a cache that missed the change fails).
+
+mod native_common;
+use native_common::*;
+
+/// Runs `Do(prog, {})`, giving the trace (each argument with its type and, on Lua 5.4,
+/// number subtype) and failure flag, or the error message.
+const OUTCOME: &str = r#"
+function outcome()
+  local ok, s, failure = pcall(Do, prog, {})
+  if not ok then return "error: " .. tostring(s) end
+  local parts = {}
+  for i = 1, #s do
+    local args = {}
+    for j, a in ipairs(s[i][2]) do
+      args[j] = tostring(a) .. ":" .. ((math.type and math.type(a)) or type(a))
+    end
+    parts[i] = s[i][1] .. "(" .. table.concat(args, ",") .. ")"
+  end
+  return table.concat(parts, " ") .. (failure and " [failure]" or "")
+end
+"#;
+
+struct Case {
+    name: &'static str,
+    /// Run before the first call in both states (sets up what the change changes).
+    setup: &'static str,
+    change: &'static str,
+}
+
+const CASES: &[Case] = &[
+    Case {
+        name: "action removed from D_act",
+        setup: "",
+        change: "D_act.close = nil",
+    },
+    Case {
+        name: "name added to D_act",
+        setup: "",
+        change: "D_act.jump = true",
+    },
+    Case {
+        name: "set value not true",
+        setup: "",
+        change: "D_fluents.on = 'yes'",
+    },
+    Case {
+        name: "fluent arity",
+        setup: "",
+        change: "on.arity = 2",
+    },
+    Case {
+        name: "initially function replaced",
+        setup: "",
+        change: "on.initially = function() return {{'5'}} end",
+    },
+    Case {
+        name: "initially becomes a value",
+        setup: "",
+        change: "currentFloor.initially = {{'1'}}",
+    },
+    Case {
+        name: "initially value changed in place",
+        setup: "on.initially = {{'3'}, {'5'}}",
+        change: "table.insert(on.initially, {'1'})",
+    },
+    Case {
+        name: "initially tuple changed in place",
+        setup: "on.initially = {{'3'}, {'5'}}",
+        change: "on.initially[1][1] = '2'",
+    },
+    Case {
+        name: "effect axiom replaced",
+        setup: "",
+        change: "on.turnoff = function(N, prev) return {} end",
+    },
+    Case {
+        name: "effect axiom added",
+        setup: "",
+        change: "on.open = function(prev) return {} end",
+    },
+    Case {
+        name: "Poss replaced",
+        setup: "",
+        change: "turnoff.Poss = function() return false end",
+    },
+    Case {
+        name: "Poss removed",
+        setup: "",
+        change: "turnoff.Poss = nil",
+    },
+    Case {
+        name: "statement removed from a body",
+        setup: "",
+        change: "proc_serve[2][4] = nil",
+    },
+    Case {
+        name: "statement replaced in a body",
+        setup: "",
+        change: "proc_serve[2][3] = {'close', {}}",
+    },
+    Case {
+        name: "statement appended to a body",
+        setup: "",
+        change: "table.insert(proc_serve[2], {'open', {}})",
+    },
+    Case {
+        name: "parameter renamed",
+        setup: "",
+        change: "proc_serve[1][1] = 'M'",
+    },
+    Case {
+        name: "formula changed deep inside",
+        setup: "",
+        change: "proc_park[2][1][2] = {'currentFloor', {'5'}}",
+    },
+    Case {
+        name: "atom argument changed in place",
+        setup: "",
+        change: "proc_park[2][1][2][2][1] = '5'",
+    },
+    Case {
+        name: "procedure gains index 3",
+        setup: "",
+        change: "proc_park[3] = {}",
+    },
+    Case {
+        name: "program changed in place",
+        setup: "",
+        change: "prog[1][1] = 'proc_park'",
+    },
+    Case {
+        name: "declaration table replaced in env",
+        setup: "",
+        change: "close = {name = 'close', Poss = function() return false end}",
+    },
+    Case {
+        name: "unreached procedure added",
+        setup: "",
+        change: "D_proc.proc_extra = true; proc_extra = {name = 'x', {}, {{'nosuch'}}}",
+    },
+    Case {
+        name: "number subtype of an argument",
+        setup: "prog = {{'down', {1}}}",
+        change: "prog[1][2][1] = 1.0",
+    },
+    Case {
+        name: "sign of a zero argument",
+        setup: "prog = {{'down', {0.0}}}",
+        change: "prog[1][2][1] = -0.0",
+    },
+    Case {
+        name: "string argument to number",
+        setup: "prog = {{'down', {'1'}}}",
+        change: "prog[1][2][1] = 1",
+    },
+];
+
+fn state(setup: &str) -> mlua::Result<mlua::Lua> {
+    let lua = elevator()?;
+    lua.load(TRACE).exec()?;
+    lua.load(OUTCOME).exec()?;
+    lua.load("golog = require \"golog\"; prog = {{'proc_control'}}")
+        .exec()?;
+    lua.load(setup).exec()?;
+    Ok(lua)
+}
+
+#[test]
+fn a_change_between_calls_is_seen_as_by_a_fresh_state() -> mlua::Result<()> {
+    let mut failures = Vec::new();
+    for case in CASES {
+        let cached = state(case.setup)?;
+        let before: String = eval(&cached, "return outcome()")?;
+        let again: String = eval(&cached, "return outcome()")?;
+        assert_eq!(before, again, "{}: the same call twice differs", case.name);
+        cached.load(case.change).exec()?;
+        let after: String = eval(&cached, "return outcome()")?;
+
+        let fresh = state(case.setup)?;
+        fresh.load(case.change).exec()?;
+        let expected: String = eval(&fresh, "return outcome()")?;
+
+        if expected == before {
+            failures.push(format!(
+                "{}: the change is not observable ({expected})",
+                case.name
+            ));
+        } else if after != expected {
+            failures.push(format!(
+                "{}: after the change got {after:?}, a fresh state gives {expected:?}",
+                case.name
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    Ok(())
+}
+
+#[test]
+fn changing_back_is_seen_too() -> mlua::Result<()> {
+    let lua = state("")?;
+    let first: String = eval(&lua, "return outcome()")?;
+    lua.load("saved = proc_serve[2][4]; proc_serve[2][4] = nil")
+        .exec()?;
+    let changed: String = eval(&lua, "return outcome()")?;
+    lua.load("proc_serve[2][4] = saved").exec()?;
+    let back: String = eval(&lua, "return outcome()")?;
+    assert_ne!(first, changed);
+    assert_eq!(first, back);
+    Ok(())
+}
+
+#[test]
+fn solutions_iterator_keeps_its_snapshot_when_the_cache_is_reused() -> mlua::Result<()> {
+    let lua = state("on.initially = {{'3'}, {'5'}}")?;
+    let counts: (i64, i64) = eval(
+        &lua,
+        r#"
+        local it = golog.solutions(prog, {})
+        local first = trace(it())
+        table.insert(on.initially, {'1'})    -- not seen by the running iterator
+        local n = 1
+        while it() do n = n + 1 end
+        local m = 0
+        for s in golog.solutions(prog, {}) do m = m + 1 end  -- a new call sees it
+        return n, m
+        "#,
+    )?;
+    assert_eq!(counts.0, 2, "the running iterator saw a later change");
+    assert_eq!(counts.1, 6, "a new call did not see the change");
+    Ok(())
+}
