@@ -136,6 +136,22 @@ function M.Retract(v, list)
     x = rawget(v, 1)
     simple = type(x) ~= "table"
   end
+  if simple and getmetatable(list) == nil then
+    -- Without a metatable, indexing the list is raw; `item == x` is raw for a non-table x.
+    for i = 1, n do
+      local item = list[i]
+      local same = item == x
+      if not same and type(item) == "table" then
+        same = rawlen(item) == 1 and rawget(item, 1) == x
+      end
+      if not same then
+        kept = kept + 1
+        list[kept] = item
+      end
+    end
+    for i = kept + 1, n do list[i] = nil end
+    return list
+  end
   for i = 1, n do
     local item = rawget(list, i)
     local same
@@ -174,30 +190,41 @@ function helpers.invoke(f, ...)
   return false, tostring(r)
 end
 -- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
--- reads as records of four slots). 1: rawget gave a string, boolean, function or nil (for
--- those ~= is raw); 2: gave a table (compared raw: __eq must not decide); 3: gave a number
--- (the same subtype and sign of zero too); 4: raw length; 5: number of keys; 6: env read.
+-- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero. A
+-- table without a metatable is read with plain indexing and #, which are raw then.
 local mtype = math.type or function() return nil end
+local function same_number(v, e)
+  return v == e and mtype(v) == mtype(e) and (v ~= 0 or 1 / v == 1 / e)
+end
 function helpers.unchanged(reads, env)
-  for i = 1, reads.n, 4 do
-    local op, t, k, e = reads[i], reads[i + 1], reads[i + 2], reads[i + 3]
-    if op == 1 then
-      if rawget(t, k) ~= e then return false end
-    elseif op == 2 then
-      if not rawequal(rawget(t, k), e) then return false end
-    elseif op == 3 then
-      local v = rawget(t, k)
-      if v ~= e or mtype(v) ~= mtype(e) or (v == 0 and 1 / v ~= 1 / e) then return false end
-    elseif op == 4 then
-      if rawlen(t) ~= k then return false end
-    elseif op == 5 then
-      local count = 0
-      for _ in next, t do count = count + 1 end
-      if count ~= k then return false end
-    else
-      local v = env[k]
-      if not rawequal(v, e) or (type(v) == "number" and
-          (mtype(v) ~= mtype(e) or (v == 0 and 1 / v ~= 1 / e))) then
+  local n_env, i, n = reads[1], 2, reads.n
+  for _ = 1, n_env do
+    local v, e = env[reads[i]], reads[i + 1]
+    if not rawequal(v, e) then return false end
+    if type(v) == "number" and not same_number(v, e) then return false end
+    i = i + 2
+  end
+  while i <= n do
+    local t, len, count, gets = reads[i], reads[i + 1], reads[i + 2], reads[i + 3]
+    i = i + 4
+    local plain = getmetatable(t) == nil
+    if len and (plain and #t or rawlen(t)) ~= len then return false end
+    if count then
+      local c = 0
+      for _ in next, t do c = c + 1 end
+      if c ~= count then return false end
+    end
+    for _ = 1, gets do
+      local k, kind, e = reads[i], reads[i + 1], reads[i + 2]
+      i = i + 3
+      local v
+      if plain then v = t[k] else v = rawget(t, k) end
+      if kind == 1 then
+        -- e is a string, boolean, function or nil: ~= cannot call a metamethod.
+        if v ~= e then return false end
+      elseif kind == 2 then
+        if not rawequal(v, e) then return false end
+      elseif not (type(v) == "number" and same_number(v, e)) then
         return false
       end
     end
@@ -217,16 +244,78 @@ function helpers.build(acc, arity, ...)
   end
   return acc
 end
+-- Moves a pooled situation table: drops the entries after `keep` (of `len`), then appends
+-- one new {name, args} per action given as name, nargs, args...
+function helpers.move_situation(t, keep, len, ...)
+  -- Raw writes: an axiom may have given the table a metatable (SPEC §15 rule 22).
+  local set = getmetatable(t) == nil and function(k, x) t[k] = x end
+    or function(k, x) rawset(t, k, x) end
+  for i = len, keep + 1, -1 do set(i, nil) end
+  local v, n, i, k = { ... }, select("#", ...), 1, keep
+  while i <= n do
+    local nargs = v[i + 1]
+    local args = {}
+    for j = 1, nargs do args[j] = v[i + 1 + j] end
+    k = k + 1
+    set(k, { v[i], args })
+    i = i + 2 + nargs
+  end
+end
+-- An effect axiom's call in one crossing: builds prev (new tuples of `arity` terms from
+-- the flat terms after the action's `nargs` arguments, or the ready table `...`[nargs + 1]
+-- when nprev is -1, or the boolean there for arity 0), calls f(args..., prev, s) under
+-- pcall, and checks and flattens the value it returns. Results: true, n, terms... (the
+-- value's n terms, flat); true, -1, flat (a table, for a large value); true, -2, value
+-- (arity 0: the value as returned); false, message (f raised); nil, what is wrong (as
+-- flatten says).
+local unpack = table.unpack or unpack
+local FLAT_RESULTS = 2000
+function helpers.effect(f, nargs, arity, nprev, s, ...)
+  local v = { ... }
+  local prev
+  if arity == 0 or nprev < 0 then
+    prev = v[nargs + 1]
+  else
+    prev = {}
+    local base = nargs
+    if arity == 1 then
+      for i = 1, nprev do prev[i] = { v[base + i] } end
+    elseif arity == 2 then
+      for i = 1, nprev do
+        local j = base + 2 * i
+        prev[i] = { v[j - 1], v[j] }
+      end
+    else
+      for i = 1, nprev do
+        local t, j = {}, base + (i - 1) * arity
+        for m = 1, arity do t[m] = v[j + m] end
+        prev[i] = t
+      end
+    end
+  end
+  v[nargs + 1] = prev
+  v[nargs + 2] = s
+  local ok, r = pcall(f, unpack(v, 1, nargs + 2))
+  if not ok then return false, tostring(r) end
+  if arity == 0 then return true, -2, r end
+  local flat, code, i, j, got = helpers.flatten(r, arity)
+  if not flat then return nil, code, i, j, got end
+  local n = #flat
+  if n <= FLAT_RESULTS then return true, n, unpack(flat, 1, n) end
+  return true, -1, flat
+end
 -- A value of arity >= 1 checked (SPEC §15 rule 21) and flattened: the flat list of its
 -- terms, or nil and what is wrong (code, index, index or length, type).
 function helpers.flatten(v, arity)
   if v == nil or v == false then return {} end
   if type(v) ~= "table" then return nil, "value", 0, 0, describe(v) end
+  -- Without a metatable, plain indexing and # are raw (and cheaper than the functions).
+  local plain_list = getmetatable(v) == nil
   local flat, n = {}, 0
-  for i = 1, rawlen(v) do
-    local t = rawget(v, i)
+  for i = 1, plain_list and #v or rawlen(v) do
+    local t
+    if plain_list then t = v[i] else t = rawget(v, i) end
     if type(t) ~= "table" then return nil, "tuple", i, 0, describe(t) end
-    -- Without a metatable, plain indexing and # are raw (and cheaper than the functions).
     local plain = getmetatable(t) == nil
     local len = plain and #t or rawlen(t)
     if len ~= arity then return nil, "length", i, len, "" end
@@ -640,7 +729,7 @@ fn answer(
         values.push(Value::Integer(arity as i64));
         for tuple in &matching {
             for term in tuple.iter() {
-                values.push(LuaHost::term_value(lua, world, *term)?);
+                values.push(host.value_of(lua, world, *term)?);
             }
         }
         return Ok(values);

@@ -17,7 +17,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use ahash::AHashSet;
+use ahash::{AHashMap, AHashSet};
 use mlua::{Function, Lua, Table, Value};
 
 use crate::ast::{Program, StmtId};
@@ -152,26 +152,36 @@ fn reread_values(lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
     Ok(lowered)
 }
 
-/// The reads as one flat Lua list for `unchanged`, each read once, as records of four slots
-/// `op, table, key, value`: op 1, 2, 3 a raw get whose value is a string, boolean, function
-/// or nil (1), a table (2) or a number (3); op 4 a raw length (`key` is the length); op 5 a
-/// key count (`key` is the count); op 6 an env read (`table` unused, `key` the name). `n`
-/// holds the list's length (slots may be nil).
+/// What was read of one table.
+struct TableReads {
+    table: Table,
+    len: Option<usize>,
+    count: Option<usize>,
+    /// Key, kind of value (1: string, boolean, function or nil; 2: table; 3: number), value.
+    gets: Vec<(Value, i64, Value)>,
+}
+
+/// The reads as one flat Lua list for `unchanged`, each read once, grouped by table (raw
+/// reads have no side effects, so their order does not matter; env reads keep theirs):
+/// `n_env, (name, value) * n_env`, then per table `table, len or false, count or false,
+/// n_gets, (key, kind, value) * n_gets`. `n` holds the list's length (values may be nil).
 fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
-    let list = lua
-        .create_table_with_capacity(reads.len() * 4, 1)
-        .map_err(host)?;
+    let mut envs: Vec<(String, Value)> = Vec::new();
+    let mut seen_env: AHashSet<String> = AHashSet::default();
+    let mut groups: Vec<TableReads> = Vec::new();
+    let mut group_of: AHashMap<usize, usize> = AHashMap::default();
     let mut seen_int: AHashSet<(usize, usize)> = AHashSet::default();
     let mut seen_str: AHashSet<(usize, Vec<u8>)> = AHashSet::default();
-    let mut seen_len: AHashSet<(u8, usize)> = AHashSet::default();
-    let mut seen_env: AHashSet<String> = AHashSet::default();
-    let mut n = 0usize;
-    let mut record = |op: i64, t: Value, key: Value, value: Value| -> Result<()> {
-        for v in [Value::Integer(op), t, key, value] {
-            n += 1;
-            list.raw_set(n, v).map_err(host)?;
-        }
-        Ok(())
+    let mut group = |t: &Table, groups: &mut Vec<TableReads>| -> usize {
+        *group_of.entry(t.to_pointer() as usize).or_insert_with(|| {
+            groups.push(TableReads {
+                table: t.clone(),
+                len: None,
+                count: None,
+                gets: Vec::new(),
+            });
+            groups.len() - 1
+        })
     };
     for read in reads {
         match read {
@@ -194,30 +204,54 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
                     }
                     Key::Value(key) => key,
                 };
-                let op = match value {
+                let kind = match value {
                     Value::Table(_) => 2,
                     Value::Integer(_) | Value::Number(_) => 3,
                     _ => 1,
                 };
-                record(op, Value::Table(t), key, value)?;
+                let g = group(&t, &mut groups);
+                groups[g].gets.push((key, kind, value));
             }
             Read::Len(t, len) => {
-                if seen_len.insert((4, t.to_pointer() as usize)) {
-                    record(4, Value::Table(t), Value::Integer(len as i64), Value::Nil)?;
-                }
+                let g = group(&t, &mut groups);
+                groups[g].len = Some(len);
             }
             Read::Count(t, count) => {
-                if seen_len.insert((5, t.to_pointer() as usize)) {
-                    record(5, Value::Table(t), Value::Integer(count as i64), Value::Nil)?;
-                }
+                let g = group(&t, &mut groups);
+                groups[g].count = Some(count);
             }
             Read::Env(name, value) => {
-                if !seen_env.insert(name.clone()) {
-                    continue;
+                if seen_env.insert(name.clone()) {
+                    envs.push((name, value));
                 }
-                let name = Value::String(lua.create_string(&name).map_err(host)?);
-                record(6, Value::Boolean(false), name, value)?;
             }
+        }
+    }
+    let size = 1 + envs.len() * 2 + groups.iter().map(|g| 4 + g.gets.len() * 3).sum::<usize>();
+    let list = lua.create_table_with_capacity(size, 1).map_err(host)?;
+    let mut n = 0usize;
+    let mut push = |v: Value| -> Result<()> {
+        n += 1;
+        list.raw_set(n, v).map_err(host)
+    };
+    let count_or_false = |c: Option<usize>| match c {
+        Some(c) => Value::Integer(c as i64),
+        None => Value::Boolean(false),
+    };
+    push(Value::Integer(envs.len() as i64))?;
+    for (name, value) in envs {
+        push(Value::String(lua.create_string(&name).map_err(host)?))?;
+        push(value)?;
+    }
+    for g in groups {
+        push(Value::Table(g.table))?;
+        push(count_or_false(g.len))?;
+        push(count_or_false(g.count))?;
+        push(Value::Integer(g.gets.len() as i64))?;
+        for (key, kind, value) in g.gets {
+            push(key)?;
+            push(Value::Integer(kind))?;
+            push(value)?;
         }
     }
     list.raw_set("n", n).map_err(host)?;

@@ -91,6 +91,7 @@ pub struct LuaHost {
     invoke: Function,
     build: Function,
     flatten: Function,
+    effect_helper: Function,
     env: Table,
     /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
     /// axioms, and its situation tables are recognized. A helper's host (`holds`,
@@ -98,6 +99,11 @@ pub struct LuaHost {
     search: bool,
     shared: Rc<Shared>,
     sits: RefCell<Vec<SitTable>>,
+    /// The axiom functions fetched so far, by `AxiomId`.
+    axiom_fns: RefCell<Vec<Option<Value>>>,
+    /// The Lua strings made so far for interned strings, by `StrId`.
+    strings: RefCell<Vec<Option<mlua::LuaString>>>,
+    move_situation: Function,
 }
 
 /// Releases a pinned situation table and the axiom mark when a call ends.
@@ -135,16 +141,22 @@ impl LuaHost {
         let invoke: Function = helpers.raw_get("invoke").map_err(host_error)?;
         let build: Function = helpers.raw_get("build").map_err(host_error)?;
         let flatten: Function = helpers.raw_get("flatten").map_err(host_error)?;
+        let effect_helper: Function = helpers.raw_get("effect").map_err(host_error)?;
+        let move_situation: Function = helpers.raw_get("move_situation").map_err(host_error)?;
         Ok(LuaHost {
             lua: lua.weak(),
             axioms,
             invoke,
             build,
             flatten,
+            effect_helper,
             env,
             search,
             shared,
             sits: RefCell::new(Vec::new()),
+            axiom_fns: RefCell::new(Vec::new()),
+            strings: RefCell::new(Vec::new()),
+            move_situation,
         })
     }
 
@@ -179,6 +191,26 @@ impl LuaHost {
                     .map_err(host_error)?,
             ),
         })
+    }
+
+    /// A term as a Lua value, each string made once per call.
+    pub fn value_of(&self, lua: &Lua, world: &World, term: Term) -> Result<Value> {
+        let Term::Str(id) = term else {
+            return Self::term_value(lua, world, term);
+        };
+        let index = id.0 as usize;
+        if let Some(Some(s)) = self.strings.borrow().get(index) {
+            return Ok(Value::String(s.clone()));
+        }
+        let string = lua
+            .create_string(world.interner.borrow().bytes(id))
+            .map_err(host_error)?;
+        let mut strings = self.strings.borrow_mut();
+        if strings.len() <= index {
+            strings.resize(index + 1, None);
+        }
+        strings[index] = Some(string.clone());
+        Ok(Value::String(string))
     }
 
     /// A new `{name, {args}}` table.
@@ -250,14 +282,39 @@ impl LuaHost {
                 let common = tree.common_ancestor(from, node);
                 (tree.depth(common) as usize, tree.path_down(common, node))
             };
-            for i in (keep + 1..=len).rev() {
-                table.raw_set(i, Value::Nil).map_err(host_error)?;
-            }
+            // table, keep, len, then per action: name, nargs, args...; in chunks of a bounded
+            // number of values (the hosts' stack limits), each appending after the last.
+            const CHUNK_VALUES: usize = 1000;
+            let mut values = Vec::with_capacity(3 + path.len().min(CHUNK_VALUES / 2) * 4);
+            let header = |values: &mut Vec<Value>, keep: usize, len: usize| {
+                values.push(Value::Table(table.clone()));
+                values.push(Value::Integer(keep as i64));
+                values.push(Value::Integer(len as i64));
+            };
+            header(&mut values, keep, len);
             for (k, n) in path.iter().enumerate() {
-                table
-                    .raw_set(keep + k + 1, Self::action_table(lua, world, *n)?)
-                    .map_err(host_error)?;
+                let (action, args) = {
+                    let tree = world.tree.borrow();
+                    let (action, args) = tree.action(*n);
+                    (action, args.clone())
+                };
+                let name = world.domain.actions[action as usize].name;
+                values.push(self.value_of(lua, world, Term::Str(name))?);
+                values.push(Value::Integer(args.len() as i64));
+                for term in args.iter() {
+                    values.push(self.value_of(lua, world, *term)?);
+                }
+                if values.len() >= CHUNK_VALUES && k + 1 < path.len() {
+                    self.move_situation
+                        .call::<()>(MultiValue::from_vec(std::mem::take(&mut values)))
+                        .map_err(host_error)?;
+                    let appended = keep + k + 1;
+                    header(&mut values, appended, appended);
+                }
             }
+            self.move_situation
+                .call::<()>(MultiValue::from_vec(values))
+                .map_err(host_error)?;
             let mut sits = self.sits.borrow_mut();
             sits[index].node = node;
             sits[index].len = keep + path.len();
@@ -265,20 +322,31 @@ impl LuaHost {
         Ok(index)
     }
 
-    /// Calls axiom `axiom` with `args` through the pcall helper; the situation (if any) is
-    /// pinned for the call. Errors come back prefixed with `origin`.
-    fn call(
-        &self,
-        world: &World,
-        axiom: AxiomId,
-        args: Vec<Value>,
-        node: Option<NodeId>,
-        origin: impl Fn() -> String,
-    ) -> Result<Value> {
-        let lua = self.lua()?;
+    /// The axiom function `axiom` (fetched from the axiom table once).
+    fn axiom_function(&self, axiom: AxiomId) -> Result<Value> {
+        let index = axiom as usize;
+        if let Some(Some(f)) = self.axiom_fns.borrow().get(index) {
+            return Ok(f.clone());
+        }
         let function: Value = self.axioms.raw_get(axiom).map_err(host_error)?;
+        let mut fns = self.axiom_fns.borrow_mut();
+        if fns.len() <= index {
+            fns.resize(index + 1, None);
+        }
+        fns[index] = Some(function.clone());
+        Ok(function)
+    }
+
+    /// Marks an axiom call as running until the guard drops: the axiom depth, the env its
+    /// helpers default to, and the situation table of `node` (pinned), which it returns.
+    fn begin_call(
+        &self,
+        lua: &Lua,
+        world: &World,
+        node: Option<NodeId>,
+    ) -> Result<(CallGuard<'_>, Value)> {
         let sit = match node {
-            Some(node) => Some(self.pin_situation(&lua, world, node)?),
+            Some(node) => Some(self.pin_situation(lua, world, node)?),
             None => None,
         };
         self.shared
@@ -293,12 +361,31 @@ impl LuaHost {
             };
             envs.push(env);
         }
-        let guard = CallGuard { host: self, sit };
+        let table = match sit {
+            Some(i) => Value::Table(self.sits.borrow()[i].table.clone()),
+            None => Value::Nil,
+        };
+        Ok((CallGuard { host: self, sit }, table))
+    }
+
+    /// Calls axiom `axiom` with `args` through the pcall helper; the situation (if any) is
+    /// pinned for the call. Errors come back prefixed with `origin`.
+    fn call(
+        &self,
+        world: &World,
+        axiom: AxiomId,
+        args: Vec<Value>,
+        node: Option<NodeId>,
+        origin: impl Fn() -> String,
+    ) -> Result<Value> {
+        let lua = self.lua()?;
+        let function = self.axiom_function(axiom)?;
+        let (guard, sit) = self.begin_call(&lua, world, node)?;
         let mut values = Vec::with_capacity(args.len() + 2);
         values.push(function);
         values.extend(args);
-        if let Some(i) = sit {
-            values.push(Value::Table(self.sits.borrow()[i].table.clone()));
+        if node.is_some() {
+            values.push(sit);
         }
         let result = self
             .invoke
@@ -306,16 +393,10 @@ impl LuaHost {
         drop(guard);
         match result {
             Ok((true, value)) => Ok(value),
-            Ok((false, message)) => {
-                let message = match message {
-                    Value::String(s) => s.to_string_lossy(),
-                    other => format!("{other:?}"),
-                };
-                Err(Error::Axiom {
-                    origin: origin(),
-                    message,
-                })
-            }
+            Ok((false, message)) => Err(Error::Axiom {
+                origin: origin(),
+                message: message_text(&message),
+            }),
             Err(e) => Err(Error::Axiom {
                 origin: origin(),
                 message: e.to_string(),
@@ -343,7 +424,7 @@ impl LuaHost {
             values.push(Value::Integer(arity as i64));
             for tuple in chunk {
                 for term in tuple.iter() {
-                    values.push(Self::term_value(lua, world, *term)?);
+                    values.push(self.value_of(lua, world, *term)?);
                 }
             }
             self.build
@@ -361,10 +442,8 @@ impl LuaHost {
             .join(",")
     }
 
-    fn arg_values(lua: &Lua, world: &World, args: &[Term]) -> Result<Vec<Value>> {
-        args.iter()
-            .map(|t| Self::term_value(lua, world, *t))
-            .collect()
+    fn arg_values(&self, lua: &Lua, world: &World, args: &[Term]) -> Result<Vec<Value>> {
+        args.iter().map(|t| self.value_of(lua, world, *t)).collect()
     }
 
     fn name(world: &World, id: crate::term::StrId) -> String {
@@ -382,7 +461,7 @@ impl Host for LuaHost {
     ) -> Result<bool> {
         let lua = self.lua()?;
         let decl = &world.domain.actions[action as usize];
-        let values = Self::arg_values(&lua, world, args)?;
+        let values = self.arg_values(&lua, world, args)?;
         let origin = || {
             format!(
                 "{}.Poss({})",
@@ -428,13 +507,7 @@ impl Host for LuaHost {
     ) -> Result<Vec<Tuple>> {
         let lua = self.lua()?;
         let decl = &world.domain.fluents[fluent as usize];
-        let mut values = Self::arg_values(&lua, world, args)?;
-        let prev_value = if decl.arity == 0 {
-            Value::Boolean(!prev.is_empty())
-        } else {
-            Value::Table(self.build_list(&lua, world, decl.arity, prev)?)
-        };
-        values.push(prev_value);
+        let arity = decl.arity;
         let origin = || {
             format!(
                 "{}.{}({})",
@@ -443,21 +516,161 @@ impl Host for LuaHost {
                 Self::show_args(world, args)
             )
         };
-        let value = self.call(world, axiom, values, Some(node), origin)?;
-        let where_ = format!(
-            "fluent {}: value returned by {}",
-            Self::name(world, decl.name),
-            origin()
-        );
-        read_value(
-            &self.flatten,
-            &value,
-            decl.arity,
-            &where_,
-            &world.interner,
-            reuse,
-        )
+        // f, nargs, arity, nprev, s, args..., prev (flat terms, a table, or a boolean).
+        let flat_prev = arity > 0 && prev.len() * arity <= FLAT_PREV_LIMIT;
+        let mut values =
+            Vec::with_capacity(5 + args.len() + if flat_prev { prev.len() * arity } else { 1 });
+        values.push(self.axiom_function(axiom)?);
+        values.push(Value::Integer(args.len() as i64));
+        values.push(Value::Integer(arity as i64));
+        values.push(Value::Integer(if flat_prev {
+            prev.len() as i64
+        } else {
+            -1
+        }));
+        values.push(Value::Nil);
+        for term in args {
+            values.push(self.value_of(&lua, world, *term)?);
+        }
+        if arity == 0 {
+            values.push(Value::Boolean(!prev.is_empty()));
+        } else if flat_prev {
+            for tuple in prev {
+                for term in tuple.iter() {
+                    values.push(self.value_of(&lua, world, *term)?);
+                }
+            }
+        } else {
+            values.push(Value::Table(self.build_list(&lua, world, arity, prev)?));
+        }
+        let (guard, sit) = self.begin_call(&lua, world, Some(node))?;
+        values[4] = sit;
+        let result = self
+            .effect_helper
+            .call::<MultiValue>(MultiValue::from_vec(values));
+        drop(guard);
+        let result = result.map_err(|e| Error::Axiom {
+            origin: origin(),
+            message: e.to_string(),
+        })?;
+        let where_ = || {
+            format!(
+                "fluent {}: value returned by {}",
+                Self::name(world, decl.name),
+                origin()
+            )
+        };
+        let mut results = result.into_iter();
+        let status = results.next().unwrap_or(Value::Nil);
+        let second = results.next().unwrap_or(Value::Nil);
+        match status {
+            Value::Boolean(false) => Err(Error::Axiom {
+                origin: origin(),
+                message: message_text(&second),
+            }),
+            Value::Boolean(true) => match second {
+                Value::Integer(-2) => {
+                    let value = results.next().unwrap_or(Value::Nil);
+                    read_value(&self.flatten, &value, 0, &where_(), &world.interner, reuse)
+                }
+                Value::Integer(-1) => {
+                    let Some(Value::Table(flat)) = results.next() else {
+                        return Err(Error::Host("effect helper: no flat table".into()));
+                    };
+                    read_flat_table(&flat, arity, &world.interner, reuse)
+                }
+                _ => {
+                    let mut terms = Vec::with_capacity(results.len());
+                    {
+                        let mut interner = world
+                            .interner
+                            .try_borrow_mut()
+                            .map_err(|_| Error::Host("interner busy".into()))?;
+                        for v in results {
+                            if let Some(term) = crate::lower::to_term(&v, &mut interner) {
+                                terms.push(term);
+                            }
+                        }
+                    }
+                    Ok(tuples_of(&terms, arity, reuse))
+                }
+            },
+            _ => {
+                let mut rest = results;
+                let i = as_index(&rest.next());
+                let j = as_index(&rest.next());
+                let got = match rest.next() {
+                    Some(Value::String(s)) => s.to_string_lossy(),
+                    _ => String::new(),
+                };
+                let code = match &second {
+                    Value::String(s) => s.to_string_lossy(),
+                    _ => String::new(),
+                };
+                Err(value_error(&where_(), &code, i, j, &got, arity))
+            }
+        }
     }
+}
+
+/// The most terms of `prev` passed to the effect helper as values (within every host's
+/// stack limits); a larger `prev` is built as a table first.
+const FLAT_PREV_LIMIT: usize = 2000;
+
+fn message_text(message: &Value) -> String {
+    match message {
+        Value::String(s) => s.to_string_lossy(),
+        other => format!("{other:?}"),
+    }
+}
+
+fn as_index(v: &Option<Value>) -> i64 {
+    match v {
+        Some(Value::Integer(i)) => *i,
+        Some(Value::Number(f)) => *f as i64,
+        _ => 0,
+    }
+}
+
+/// The message for a value the `flatten` helper rejected (`code` says what is wrong).
+fn value_error(where_: &str, code: &str, i: i64, j: i64, got: &str, arity: usize) -> Error {
+    Error::Value(match code {
+        "value" => format!("{where_}: value must be a list of tuples, got {got}"),
+        "tuple" => format!("{where_}[{i}]: a tuple must be a table, got {got}"),
+        "length" => format!("{where_}[{i}]: tuple has {j} elements, arity is {arity}"),
+        _ => format!("{where_}[{i}][{j}]: not a term ({got})"),
+    })
+}
+
+/// Flat terms as tuples of `arity`, sharing existing equal tuples where `reuse` finds them.
+fn tuples_of(terms: &[Term], arity: usize, reuse: &dyn Fn(&[Term]) -> Option<Tuple>) -> Vec<Tuple> {
+    terms
+        .chunks(arity)
+        .map(|chunk| reuse(chunk).unwrap_or_else(|| Rc::from(chunk)))
+        .collect()
+}
+
+/// A flat list of checked terms (from `flatten`) as tuples.
+fn read_flat_table(
+    flat: &Table,
+    arity: usize,
+    interner: &RefCell<Interner>,
+    reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+) -> Result<Vec<Tuple>> {
+    let mut terms: Vec<Term> = Vec::with_capacity(flat.raw_len());
+    {
+        let mut interner = interner
+            .try_borrow_mut()
+            .map_err(|_| Error::Host("interner busy".into()))?;
+        flat.for_each_value::<Value>(|v| {
+            if let Some(term) = crate::lower::to_term(&v, &mut interner) {
+                terms.push(term);
+            }
+            Ok(())
+        })
+        .map_err(host_error)?;
+    }
+    Ok(tuples_of(&terms, arity, reuse))
 }
 
 /// Checks a value that the domain gave for a fluent (SPEC §15 rule 21) and reads it into
@@ -493,29 +706,14 @@ pub fn read_value(
         .map_err(host_error)?;
     let Some(flat) = flat else {
         let (i, j, got) = (i.unwrap_or(0), j.unwrap_or(0), got.unwrap_or_default());
-        let message = match code.as_deref().unwrap_or("") {
-            "value" => format!("{where_}: value must be a list of tuples, got {got}"),
-            "tuple" => format!("{where_}[{i}]: a tuple must be a table, got {got}"),
-            "length" => format!("{where_}[{i}]: tuple has {j} elements, arity is {arity}"),
-            _ => format!("{where_}[{i}][{j}]: not a term ({got})"),
-        };
-        return Err(Error::Value(message));
+        return Err(value_error(
+            where_,
+            code.as_deref().unwrap_or(""),
+            i,
+            j,
+            &got,
+            arity,
+        ));
     };
-    let mut terms: Vec<Term> = Vec::with_capacity(flat.raw_len());
-    {
-        let mut interner = interner
-            .try_borrow_mut()
-            .map_err(|_| Error::Host("interner busy".into()))?;
-        flat.for_each_value::<Value>(|v| {
-            if let Some(term) = crate::lower::to_term(&v, &mut interner) {
-                terms.push(term);
-            }
-            Ok(())
-        })
-        .map_err(host_error)?;
-    }
-    Ok(terms
-        .chunks(arity)
-        .map(|chunk| reuse(chunk).unwrap_or_else(|| Rc::from(chunk)))
-        .collect())
+    read_flat_table(&flat, arity, interner, reuse)
 }

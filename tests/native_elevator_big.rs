@@ -48,6 +48,10 @@ fn elevator_10000_succeeds_within_32_mib() -> mlua::Result<()> {
     assert_eq!((n, failure), (4 * FLOORS + 2, false));
     assert_eq!(first, "down(1) turnoff(1)");
     assert_eq!(last, "down(0) open");
+    eprintln!(
+        "elevator(10000): peak allocation {:.1} MiB",
+        peak as f64 / (1 << 20) as f64
+    );
     assert!(peak < 32 << 20, "peak allocation {} MiB", peak >> 20);
     Ok(())
 }
