@@ -8,8 +8,16 @@
 # a run past it is reported as "timeout" (and the cell's other runs are skipped);
 # HOSTS ("lua5.4 luajit") the Lua interpreters. Every run's result is checked: a wrong
 # result prints FAIL in its cell and makes the script exit 1.
+#
+# The last two columns are for the native backend on the first of HOSTS: its peak resident
+# memory (MiB, the whole process doing one run, median of RUNS processes, /usr/bin/time %M)
+# and the Poss and effect-axiom calls of one search (one more process,
+# benches/lua/runner.lua --count, untimed). The functions cell, median, host_dir are in
+# benches/lib.sh.
 set -u
 cd "$(dirname "$0")/.." || exit 2
+# shellcheck source=benches/lib.sh
+. benches/lib.sh
 
 RUNS=${RUNS:-3}
 TIMEOUT=${TIMEOUT:-60}
@@ -20,13 +28,19 @@ FILTER=${1:-.}
 # size is a new case.
 CASES=(
   "paper_elevator first 1000"
+  "elevator first 10"
   "elevator first 50"
   "elevator first 100"
   "elevator first 400"
+  "elevator first 1000"
+  "elevator first 10000"
   "queens first 8"
   "queens first 20"
   "queens all 8"
   "queens all 10"
+  "queens_scan first 8"
+  "queens_scan first 20"
+  "queens_scan all 10"
   "maze first 6"
   "maze first 8"
 )
@@ -35,43 +49,20 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 status=0
 
-host_dir() {  # the folder name scripts/build-module.sh HOST uses for an interpreter
-  case "$1" in
-    lua5.1) echo lua51 ;; lua5.4) echo lua54 ;; luajit) echo luajit ;; *) echo "$1" ;;
+# count_cell HOST WORKLOAD SIZE MODE: one untimed native run with --count; sets COUNTS to
+# "POSS / EFFECTS" (the calls of one search), or timeout/FAIL/error.
+count_cell() {
+  local host=$1 out rc
+  shift
+  out=$(timeout "$TIMEOUT" "$host" benches/lua/runner.lua --impl native --count "$@" 2>"$tmp/err")
+  rc=$?
+  case "$rc:$out" in
+    124:*) COUNTS="timeout" ;;
+    *result=ok*poss=*)
+      COUNTS="$(sed -n 's/.* poss=\([0-9.]*\).*/\1/p' <<<"$out") / $(sed -n 's/.* effects=\([0-9.]*\).*/\1/p' <<<"$out")" ;;
+    *result=FAIL*) COUNTS="FAIL"; status=1; echo "$host --count $* -> $out" >>"$tmp/failures" ;;
+    *) COUNTS="error"; status=1; { echo "$host --count $* -> rc=$rc $out"; head -5 "$tmp/err"; } >>"$tmp/failures" ;;
   esac
-}
-
-median() { sort -g | awk '{ v[NR] = $1 } END { if (NR) print v[int((NR + 1) / 2)] }'; }
-
-# cell CMD...: runs CMD up to RUNS times; sets CELL (median inner time, or timeout/FAIL/
-# error), CPU (median inner CPU time when the runner prints cpu=, else CELL) and PROC
-# (median whole-process wall time of a process that does one run, from /usr/bin/time: when
-# the runner repeated a short run, one more process is started with GOLOG_BENCH_ONCE=1 to
-# measure it).
-cell() {
-  local inner=() cpu=() proc=() i out rc
-  CELL="" CPU="" PROC=""
-  for ((i = 0; i < RUNS; i++)); do
-    out=$(/usr/bin/time -f %e -o "$tmp/time" timeout "$TIMEOUT" "$@" 2>"$tmp/err")
-    rc=$?
-    if [ $rc -eq 124 ]; then CELL="timeout"; CPU="timeout"; PROC="timeout"; return; fi
-    if [ $rc -eq 0 ] && [[ "$out" != *" reps=1 "* ]]; then
-      GOLOG_BENCH_ONCE=1 /usr/bin/time -f %e -o "$tmp/time" timeout "$TIMEOUT" "$@" >/dev/null 2>&1
-    fi
-    case "$out" in
-      *result=ok*) ;;
-      *result=FAIL*) CELL="FAIL"; CPU="FAIL"; PROC="FAIL"; status=1; echo "$* -> $out" >>"$tmp/failures"; return ;;
-      *) CELL="error"; CPU="error"; PROC="error"; status=1
-         { echo "$* -> rc=$rc $out"; head -5 "$tmp/err"; } >>"$tmp/failures"; return ;;
-    esac
-    inner+=("$(sed -n 's/.* time=\([0-9.]*\).*/\1/p' <<<"$out")")
-    cpu+=("$(sed -n 's/.* cpu=\([0-9.]*\).*/\1/p' <<<"$out")")
-    proc+=("$(tail -1 "$tmp/time")")
-  done
-  CELL=$(printf '%s\n' "${inner[@]}" | median)
-  CPU=$(printf '%s\n' "${cpu[@]}" | grep . | median)
-  [ -n "$CPU" ] || CPU=$CELL
-  PROC=$(printf '%s\n' "${proc[@]}" | median)
 }
 
 ratio() {  # ratio A B: A's time over B's (below 1x: A is faster), or "-" when either is not a time
@@ -84,7 +75,7 @@ header=("case" "swipl" "swipl cpu" "swipl proc")
 for h in $HOSTS; do header+=("ref $h"); done
 for h in $HOSTS; do header+=("native $h"); done          # <- the native backend's columns
 first_host=${HOSTS%% *}
-header+=("ref/swipl" "native/ref" "native/swipl")
+header+=("ref/swipl" "native/ref" "native/swipl" "native peak MiB" "Poss / effect calls")
 
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 rows=()
@@ -94,11 +85,12 @@ for c in "${CASES[@]}"; do
   [[ "$name" =~ $FILTER ]] || continue
   row=("$name")
 
-  cell swipl -q -g main -t halt benches/prolog/run.pl -- "$workload" "$size" "$mode"
+  cell "${SWIPL[@]}" -q -g main -t halt benches/prolog/run.pl -- "$workload" "$size" "$mode"
   swipl_time=$CPU   # ratios compare CPU time with CPU time (os.clock in the Lua runner)
   row+=("$CELL" "$CPU" "$PROC")
 
   declare -A ref=() nat=()
+  nat_mem="-" nat_counts="-"
   for h in $HOSTS; do
     if ! command -v "$h" >/dev/null; then ref[$h]="n/a (no $h)"
     elif [ ! -f lua/golog.lua ]; then ref[$h]="n/a (no lua/golog.lua)"
@@ -111,12 +103,16 @@ for c in "${CASES[@]}"; do
     if ! command -v "$h" >/dev/null; then nat[$h]="n/a (no $h)"
     elif [ ! -f "target/modules/$(host_dir "$h")/golog.so" ]; then nat[$h]="n/a (not built)"
     else cell "$h" benches/lua/runner.lua --impl native "$workload" "$size" "$mode"; nat[$h]=$CELL
+      if [ "$h" = "$first_host" ]; then
+        nat_mem=$(mib "$MEM")
+        if is_time "$CELL"; then count_cell "$h" "$workload" "$size" "$mode"; nat_counts=$COUNTS; fi
+      fi
     fi
     row+=("${nat[$h]}")
   done
   row+=("$(ratio "${ref[$first_host]}" "$swipl_time")"
         "$(ratio "${nat[$first_host]}" "${ref[$first_host]}")"
-        "$(ratio "${nat[$first_host]}" "$swipl_time")")
+        "$(ratio "${nat[$first_host]}" "$swipl_time")" "$nat_mem" "$nat_counts")
   unset ref nat
   rows+=("$(IFS='|'; echo "${row[*]}")")
   echo "done: $name" >&2
@@ -140,7 +136,10 @@ echo
 echo "times in seconds: swipl = median wall time of the searches inside Prolog, swipl cpu = their"
 echo "CPU time; swipl proc = a whole process doing one run (startup, loading, check); ref/native ="
 echo "median os.clock() (CPU) time of the searches in benches/lua/runner.lua; ratios use swipl cpu and"
-echo "the ${first_host} columns; a ratio A/B is A's time over B's, below 1x A is faster. RUNS=$RUNS TIMEOUT=${TIMEOUT}s, $(nproc) cores,"
+echo "the ${first_host} columns; a ratio A/B is A's time over B's, below 1x A is faster. native peak MiB ="
+echo "peak resident memory of a whole ${first_host} process (interpreter, domain, golog) doing one native"
+echo "run, median of RUNS; Poss / effect calls = the native backend's calls in one search (paper_elevator:"
+echo "in one of its Do calls), from runner.lua --count (untimed). RUNS=$RUNS TIMEOUT=${TIMEOUT}s, $(nproc) cores,"
 echo "load average $load_before before, $(cut -d' ' -f1-3 /proc/loadavg) after; $(swipl --version 2>/dev/null | head -1)."
 if [ -f "$tmp/failures" ]; then echo; echo "failures:"; cat "$tmp/failures"; fi
 exit $status

@@ -20,7 +20,8 @@ for h in $HOSTS; do
     echo "SKIPPED native on $h (target/modules/$(host_dir "$h")/golog.so not built)"
 done
 for c in "paper_elevator first 3" "paper_elevator all 3" "elevator first 1" "elevator first 3" \
-         "elevator first 12" "queens first 8" "queens all 8" "maze first 3"; do
+         "elevator first 12" "queens first 8" "queens all 8" "queens_scan first 8" "queens_scan all 8" \
+         "maze first 3"; do
   read -r workload mode size <<<"$c"
   command -v swipl >/dev/null &&
     check swipl -q -g main -t halt benches/prolog/run.pl -- "$workload" "$size" "$mode"

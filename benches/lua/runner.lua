@@ -1,6 +1,6 @@
 -- runner.lua: runs one bench case on the Lua side and checks its result.
 --
---   lua5.4 benches/lua/runner.lua [--impl reference|native|preloaded] WORKLOAD SIZE [first|all]
+--   lua5.4 benches/lua/runner.lua [--impl reference|native|preloaded] [--count] WORKLOAD SIZE [first|all]
 --
 -- In: a workload file benches/workloads/WORKLOAD.lua, loaded with the global GOLOG_BENCH_F
 -- set to SIZE (the convention of benches/README.md); it declares its domain as globals and
@@ -21,6 +21,18 @@
 -- target/modules/<host>/?.so first on package.cpath (<host> is lua51, lua54 or luajit);
 -- --impl preloaded takes whatever require "golog" gives. The runner checks that
 -- golog.backend is the one asked for.
+--
+-- --count: after loading the workload and before running, wraps the Poss function of every
+-- action in D_act and every effect axiom of every fluent in D_fluents (each function-valued
+-- field of the fluent's table other than `initially`) in a counting closure, then does
+-- exactly one run, untimed (time=-) and still checked, and adds to the line
+--
+--   poss=N effects=M searches=K
+--
+-- N and M are the calls that ONE search makes: the run's totals divided by K, the searches
+-- per run (`calls`; 1 except paper_elevator). A search is one Do call in mode first and
+-- the whole loop over golog.solutions in mode all. Counting runs are separate processes,
+-- so the wrapping never touches a timed run.
 
 -- The repository root, from this script's path (benches/lua/runner.lua under it).
 local root
@@ -38,15 +50,16 @@ end
 
 local function usage(msg)
   io.stderr:write("runner.lua: ", msg, "\n",
-    "usage: runner.lua [--impl reference|native|preloaded] WORKLOAD SIZE [first|all]\n")
+    "usage: runner.lua [--impl reference|native|preloaded] [--count] WORKLOAD SIZE [first|all]\n")
   os.exit(2)
 end
 
-local impl, positional = "reference", {}
+local impl, positional, counting = "reference", {}, false
 do
   local i = 1
   while arg[i] do
     if arg[i] == "--impl" then impl = arg[i + 1]; i = i + 2
+    elseif arg[i] == "--count" then counting = true; i = i + 1
     else positional[#positional + 1] = arg[i]; i = i + 1 end
   end
 end
@@ -78,6 +91,41 @@ local workload = dofile(root .. "/benches/workloads/" .. workload_name .. ".lua"
 local program, calls = workload.program, workload.calls or 1
 local expected = (mode == "first") and workload.first or workload.count
 if expected == nil then usage(workload_name .. "(" .. size .. ") has no expected result for mode " .. mode) end
+
+-- --count: wrap Poss and the effect axioms in counting closures (see the header). The
+-- domain's names are the keys of the sets D_act and D_fluents (Set{...}: name -> true);
+-- the tables are the globals of those names.
+local n_poss, n_effects = 0, 0
+if counting then
+  local function names(set)
+    local list = {}
+    for name in pairs(type(set) == "table" and set or {}) do list[#list + 1] = name end
+    table.sort(list, function(a, b) return tostring(a) < tostring(b) end)
+    return list
+  end
+  local seen = {}  -- a table named twice is wrapped once
+  for _, name in ipairs(names(D_act)) do
+    local action = _G[name]
+    if type(action) == "table" and not seen[action] and type(action.Poss) == "function" then
+      seen[action] = true
+      local poss = action.Poss
+      action.Poss = function(...) n_poss = n_poss + 1; return poss(...) end
+    end
+  end
+  for _, name in ipairs(names(D_fluents)) do
+    local fluent = _G[name]
+    if type(fluent) == "table" and not seen[fluent] then
+      seen[fluent] = true
+      local wrapped = {}
+      for key, value in pairs(fluent) do
+        if key ~= "initially" and type(value) == "function" then
+          wrapped[key] = function(...) n_effects = n_effects + 1; return value(...) end
+        end
+      end
+      for key, f in pairs(wrapped) do fluent[key] = f end
+    end
+  end
+end
 
 -- The trace notation of COMPATIBILITY.md: name(a1,a2) or name, separated by spaces.
 local function trace_of(s)
@@ -118,7 +166,7 @@ local function run_once()
   return ok, actions, solutions, seconds
 end
 
-local once = os.getenv("GOLOG_BENCH_ONCE") == "1"
+local once = os.getenv("GOLOG_BENCH_ONCE") == "1" or counting
 local times, all_ok, actions, solutions = {}, true, 0, nil
 local spent = 0
 repeat
@@ -138,7 +186,16 @@ table.sort(times)
 local median = times[math.floor((#times + 1) / 2)]
 if #times % 2 == 0 then median = (times[#times / 2] + times[#times / 2 + 1]) / 2 end
 
-print(string.format("case=%s/%s/%d impl=%s host=%s result=%s actions=%d%s reps=%d time=%.6f",
+local counts = ""
+if counting then
+  local function per_search(n)
+    return (n % calls == 0) and string.format("%d", math.floor(n / calls)) or string.format("%.1f", n / calls)
+  end
+  counts = string.format(" poss=%s effects=%s searches=%d", per_search(n_poss), per_search(n_effects), calls)
+end
+
+print(string.format("case=%s/%s/%d impl=%s host=%s result=%s actions=%d%s reps=%d time=%s%s",
   workload_name, mode, size, impl, host, all_ok and "ok" or "FAIL", actions,
-  solutions and (" solutions=" .. solutions) or "", #times, median))
+  solutions and (" solutions=" .. solutions) or "", #times,
+  counting and "-" or string.format("%.6f", median), counts))  -- a counting run is untimed
 os.exit(all_ok and 0 or 1)

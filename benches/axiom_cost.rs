@@ -1,0 +1,127 @@
+//! `cargo bench --bench axiom_cost`: how the native backend's time for elevator(F) compares
+//! with the number of axiom calls it makes times the cost of one Rust → Lua call, measured
+//! side by side in this one process (the embedded Lua 5.4).
+//!
+//! In: `benches/workloads/elevator.lua` (SPEC §14's control, buttons on at 1..F). Out: one
+//! table, a row per F: the median time of one `Do` (checked against the expected trace
+//! before timing), the `Poss` and effect-axiom calls of one search (counted in a separate,
+//! untimed run), the median cost of one call of a trivial Lua function from Rust through
+//! mlua with the same kind of arguments (an integer and a table), their product, and the
+//! ratio of the `Do` time to it (the measurement issue asks for at most 2).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use mlua::{Function, Lua, Table, Value};
+
+const SIZES: &[i64] = &[10, 100, 1000];
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(|a, b| a.partial_cmp(b).expect("no NaN times"));
+    xs[xs.len() / 2]
+}
+
+/// A state with the native backend and elevator(F) loaded: `Do`, the program, the
+/// expected trace.
+fn load(floors: i64) -> mlua::Result<(Lua, Function, Value, String)> {
+    let lua = Lua::new();
+    golog::register(&lua)?;
+    lua.globals().set("GOLOG_BENCH_F", floors)?;
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/workloads/elevator.lua");
+    let workload: Table = lua.load(path.as_path()).call(())?;
+    let do_function: Function = lua.globals().get("Do")?;
+    let program: Value = workload.get("program")?;
+    let first: String = workload.get("first")?;
+    Ok((lua, do_function, program, first))
+}
+
+const TRACE: &str = r#"
+return function(s)
+  local parts = {}
+  for i = 1, #s do
+    local args = s[i][2]
+    local shown = {}
+    for j = 1, #args do shown[j] = tostring(args[j]) end
+    parts[i] = #shown == 0 and s[i][1] or (s[i][1] .. "(" .. table.concat(shown, ",") .. ")")
+  end
+  return table.concat(parts, " ")
+end
+"#;
+
+/// Wraps every `Poss` and effect axiom in a counter; returns the function giving the counts.
+const COUNT: &str = r#"
+local poss, effects = 0, 0
+for name in pairs(D_act) do
+  local a = _G[name]
+  local f = a.Poss
+  a.Poss = function(...) poss = poss + 1; return f(...) end
+end
+for name in pairs(D_fluents) do
+  local fl = _G[name]
+  for key, f in pairs(fl) do
+    if type(f) == "function" and key ~= "initially" then
+      fl[key] = function(...) effects = effects + 1; return f(...) end
+    end
+  end
+end
+return function() return poss, effects end
+"#;
+
+/// The median time of one Rust → Lua call of a trivial function taking an integer and a
+/// table, as `Poss(n, s)` is called.
+fn call_cost(lua: &Lua) -> mlua::Result<f64> {
+    let f: Function = lua.load("return function(n, s) return true end").eval()?;
+    let s = lua.create_table()?;
+    let mut samples = Vec::new();
+    for _ in 0..15 {
+        let calls = 20_000;
+        let start = Instant::now();
+        for i in 0..calls {
+            let ok: bool = f.call((i, s.clone()))?;
+            assert!(ok);
+        }
+        samples.push(start.elapsed().as_secs_f64() / calls as f64);
+    }
+    Ok(median(samples))
+}
+
+fn main() -> mlua::Result<()> {
+    println!("| F | one Do | Poss calls | effect calls | one Rust→Lua call | calls × call | Do / (calls × call) |");
+    println!("|---|---|---|---|---|---|---|");
+    for &floors in SIZES {
+        let (lua, do_function, program, first) = load(floors)?;
+        let trace: Function = lua.load(TRACE).eval()?;
+        let (s2, failure): (Table, bool) =
+            do_function.call((program.clone(), lua.create_table()?))?;
+        let got: String = trace.call(s2)?;
+        assert!(
+            !failure && got == first,
+            "elevator({floors}): wrong first execution"
+        );
+
+        let runs = if floors >= 1000 { 5 } else { 25 };
+        let mut times = Vec::new();
+        for _ in 0..runs {
+            let empty = lua.create_table()?;
+            let start = Instant::now();
+            let _: (Table, bool) = do_function.call((program.clone(), empty))?;
+            times.push(start.elapsed().as_secs_f64());
+        }
+        let time = median(times);
+
+        let counts: Function = lua.load(COUNT).eval()?;
+        let _: (Table, bool) = do_function.call((program.clone(), lua.create_table()?))?;
+        let (poss, effects): (u64, u64) = counts.call(())?;
+
+        let cost = call_cost(&lua)?;
+        let product = (poss + effects) as f64 * cost;
+        println!(
+            "| {floors} | {:.3} ms | {poss} | {effects} | {:.0} ns | {:.3} ms | {:.1} |",
+            time * 1e3,
+            cost * 1e9,
+            product * 1e3,
+            time / product
+        );
+    }
+    Ok(())
+}
