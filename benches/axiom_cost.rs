@@ -14,6 +14,9 @@ use std::time::Instant;
 
 use mlua::{Function, Lua, Table, Value};
 
+#[path = "../tests/native_common/mod.rs"]
+mod native_common;
+
 const SIZES: &[i64] = &[10, 100, 1000];
 
 fn median(mut xs: Vec<f64>) -> f64 {
@@ -34,19 +37,6 @@ fn load(floors: i64) -> mlua::Result<(Lua, Function, Value, String)> {
     let first: String = workload.get("first")?;
     Ok((lua, do_function, program, first))
 }
-
-const TRACE: &str = r#"
-return function(s)
-  local parts = {}
-  for i = 1, #s do
-    local args = s[i][2]
-    local shown = {}
-    for j = 1, #args do shown[j] = tostring(args[j]) end
-    parts[i] = #shown == 0 and s[i][1] or (s[i][1] .. "(" .. table.concat(shown, ",") .. ")")
-  end
-  return table.concat(parts, " ")
-end
-"#;
 
 /// Wraps every `Poss` and effect axiom in a counter; returns the function giving the counts.
 const COUNT: &str = r#"
@@ -90,7 +80,8 @@ fn main() -> mlua::Result<()> {
     println!("|---|---|---|---|---|---|---|");
     for &floors in SIZES {
         let (lua, do_function, program, first) = load(floors)?;
-        let trace: Function = lua.load(TRACE).eval()?;
+        lua.load(native_common::TRACE).exec()?;
+        let trace: Function = lua.globals().get("trace")?;
         let (s2, failure): (Table, bool) =
             do_function.call((program.clone(), lua.create_table()?))?;
         let got: String = trace.call(s2)?;

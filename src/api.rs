@@ -244,6 +244,21 @@ function helpers.build(acc, arity, ...)
   end
   return acc
 end
+-- How many arguments each of the axioms 1..n can see: its declared parameters, or -1 for
+-- a vararg or C function (or when the debug library cannot tell).
+local getinfo = debug and debug.getinfo
+function helpers.visible_params(axioms, n)
+  local counts = {}
+  for i = 1, n do
+    local info = getinfo and getinfo(axioms[i], "u")
+    if info and info.nparams and info.isvararg == false then
+      counts[i] = info.nparams
+    else
+      counts[i] = -1
+    end
+  end
+  return counts
+end
 -- Moves a pooled situation table: drops the entries after `keep` (of `len`), then appends
 -- one new {name, args} per action given as name, nargs, args...
 function helpers.move_situation(t, keep, len, ...)
@@ -430,7 +445,8 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
             let start = unrecorded(|| lowerer.read_situation(&s, "s"))?;
             let (root, frame_size) = lowerer.lower_all(&program, bodies)?;
             let value_initially = lowerer.take_value_initially();
-            let (program_arena, domain) = lowerer.into_parts();
+            let (program_arena, mut domain) = lowerer.into_parts();
+            domain.axiom_params = visible_params(lua, &axioms)?;
             let reads = recording.finish();
             let lowered = Lowered {
                 program: Rc::new(program_arena),
@@ -471,6 +487,22 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
     Ok(Prepared { machine, host })
 }
 
+/// Per axiom of the table (index 0 unused), how many arguments it can see
+/// (`Domain::axiom_params`).
+fn visible_params(lua: &Lua, axioms: &Table) -> Result<Vec<u32>> {
+    let helpers: Table = lua.named_registry_value("golog.helpers").map_err(host)?;
+    let helper: mlua::Function = helpers.raw_get("visible_params").map_err(host)?;
+    let n = axioms.raw_len();
+    let counts: Vec<i64> = helper.call((axioms.clone(), n)).map_err(host)?;
+    let mut params = vec![u32::MAX];
+    params.extend(
+        counts
+            .into_iter()
+            .map(|c| u32::try_from(c).unwrap_or(u32::MAX)),
+    );
+    Ok(params)
+}
+
 /// Adds the actions of a given situation to the world's tree; the node they reach.
 fn grow(world: &World, actions: Vec<(u32, Rc<[Term]>)>) -> NodeId {
     let mut tree = world.tree.borrow_mut();
@@ -496,7 +528,7 @@ fn do_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
         Some(node) => (node, false),
         None => (machine.longest(), true),
     };
-    let s2 = LuaHost::situation_table(lua, &world, node)?;
+    let s2 = host.situation_table(lua, &world, node)?;
     Ok(vec![Value::Table(s2), Value::Boolean(failure)])
 }
 
@@ -526,9 +558,9 @@ fn solutions_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
                     machine.next_execution(&*host)
                 };
                 match result {
-                    Ok(Some(node)) => Ok(vec![Value::Table(LuaHost::situation_table(
-                        lua, &world, node,
-                    )?)]),
+                    Ok(Some(node)) => {
+                        Ok(vec![Value::Table(host.situation_table(lua, &world, node)?)])
+                    }
                     Ok(None) => {
                         *slot = None;
                         Ok(vec![Value::Nil])

@@ -62,11 +62,22 @@ pub struct Domain {
     pub actions: Vec<Action>,
     pub procs: Vec<Proc>,
     pub names: AHashMap<StrId, Named>,
+    /// Per axiom (by `AxiomId`), how many arguments its function can see: its declared
+    /// parameters, or `u32::MAX` for a vararg or C function or when not known. An argument
+    /// past them cannot be observed, so it need not be built (`prev`, the situation table).
+    pub axiom_params: Vec<u32>,
 }
 
 impl Domain {
     pub fn lookup(&self, name: StrId) -> Option<Named> {
         self.names.get(&name).copied()
+    }
+
+    /// Whether axiom `axiom` can see its argument at `position` (1-based).
+    pub fn sees(&self, axiom: AxiomId, position: usize) -> bool {
+        self.axiom_params
+            .get(axiom as usize)
+            .is_none_or(|&n| n as usize >= position)
     }
 
     /// The effect axiom of `action` on `fluent`, if it has one.

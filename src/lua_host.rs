@@ -43,9 +43,38 @@ pub struct Shared {
     pub active: RefCell<Vec<Active>>,
     /// Lowerings kept for the next calls with the same program and env.
     pub lowerings: crate::lowering_cache::LoweringCache,
+    helpers: std::cell::OnceCell<Rc<Helpers>>,
+}
+
+/// The Lua helpers through which axioms are called (api.rs's helper chunk), fetched once.
+pub struct Helpers {
+    pub invoke: Function,
+    pub build: Function,
+    pub flatten: Function,
+    pub effect: Function,
+    pub move_situation: Function,
 }
 
 impl Shared {
+    /// The helpers, fetched from the registry on first use.
+    pub fn helpers(&self, lua: &Lua) -> Result<Rc<Helpers>> {
+        if let Some(helpers) = self.helpers.get() {
+            return Ok(helpers.clone());
+        }
+        let table: Table = lua
+            .named_registry_value("golog.helpers")
+            .map_err(host_error)?;
+        let get = |name: &str| -> Result<Function> { table.raw_get(name).map_err(host_error) };
+        let helpers = Rc::new(Helpers {
+            invoke: get("invoke")?,
+            build: get("build")?,
+            flatten: get("flatten")?,
+            effect: get("effect")?,
+            move_situation: get("move_situation")?,
+        });
+        Ok(self.helpers.get_or_init(|| helpers).clone())
+    }
+
     /// The search and node a situation table handed to a running axiom stands for.
     pub fn recognize(&self, table: &Table) -> Option<(Active, NodeId)> {
         let active = self.active.borrow();
@@ -135,28 +164,21 @@ impl LuaHost {
         search: bool,
         shared: Rc<Shared>,
     ) -> Result<LuaHost> {
-        let helpers: Table = lua
-            .named_registry_value("golog.helpers")
-            .map_err(host_error)?;
-        let invoke: Function = helpers.raw_get("invoke").map_err(host_error)?;
-        let build: Function = helpers.raw_get("build").map_err(host_error)?;
-        let flatten: Function = helpers.raw_get("flatten").map_err(host_error)?;
-        let effect_helper: Function = helpers.raw_get("effect").map_err(host_error)?;
-        let move_situation: Function = helpers.raw_get("move_situation").map_err(host_error)?;
+        let helpers = shared.helpers(lua)?;
         Ok(LuaHost {
             lua: lua.weak(),
             axioms,
-            invoke,
-            build,
-            flatten,
-            effect_helper,
+            invoke: helpers.invoke.clone(),
+            build: helpers.build.clone(),
+            flatten: helpers.flatten.clone(),
+            effect_helper: helpers.effect.clone(),
             env,
             search,
             shared,
             sits: RefCell::new(Vec::new()),
             axiom_fns: RefCell::new(Vec::new()),
             strings: RefCell::new(Vec::new()),
-            move_situation,
+            move_situation: helpers.move_situation.clone(),
         })
     }
 
@@ -213,43 +235,60 @@ impl LuaHost {
         Ok(Value::String(string))
     }
 
-    /// A new `{name, {args}}` table.
-    pub fn action_table(lua: &Lua, world: &World, node: NodeId) -> Result<Table> {
-        let (action, args) = {
-            let tree = world.tree.borrow();
-            let (action, args) = tree.action(node);
-            (action, args.clone())
-        };
-        let name = world.domain.actions[action as usize].name;
-        let args_table = lua
-            .create_table_with_capacity(args.len(), 0)
-            .map_err(host_error)?;
-        for (i, term) in args.iter().enumerate() {
-            args_table
-                .raw_set(i + 1, Self::term_value(lua, world, *term)?)
-                .map_err(host_error)?;
-        }
-        let entry = lua.create_table_with_capacity(2, 0).map_err(host_error)?;
-        let name = lua
-            .create_string(world.interner.borrow().bytes(name))
-            .map_err(host_error)?;
-        entry.raw_set(1, name).map_err(host_error)?;
-        entry.raw_set(2, args_table).map_err(host_error)?;
-        Ok(entry)
-    }
-
-    /// A new situation table for `node`, laid out like `Do`'s result.
-    pub fn situation_table(lua: &Lua, world: &World, node: NodeId) -> Result<Table> {
+    /// A new situation table for `node`, laid out like `Do`'s result (every entry new).
+    pub fn situation_table(&self, lua: &Lua, world: &World, node: NodeId) -> Result<Table> {
         let history = world.tree.borrow().history(node);
         let table = lua
             .create_table_with_capacity(history.len(), 0)
             .map_err(host_error)?;
-        for (i, n) in history.into_iter().enumerate() {
-            table
-                .raw_set(i + 1, Self::action_table(lua, world, n)?)
-                .map_err(host_error)?;
-        }
+        self.fill(lua, world, &table, 0, 0, &history)?;
         Ok(table)
+    }
+
+    /// Drops the entries of a situation table after `keep` (of `len`) and appends a new
+    /// `{name, args}` for each node of `path`, through the `move_situation` helper.
+    fn fill(
+        &self,
+        lua: &Lua,
+        world: &World,
+        table: &Table,
+        keep: usize,
+        len: usize,
+        path: &[NodeId],
+    ) -> Result<()> {
+        // table, keep, len, then per action: name, nargs, args...; in chunks of a bounded
+        // number of values (the hosts' stack limits), each appending after the last.
+        const CHUNK_VALUES: usize = 1000;
+        let mut values = Vec::with_capacity(3 + path.len().min(CHUNK_VALUES / 2) * 4);
+        let header = |values: &mut Vec<Value>, keep: usize, len: usize| {
+            values.push(Value::Table(table.clone()));
+            values.push(Value::Integer(keep as i64));
+            values.push(Value::Integer(len as i64));
+        };
+        header(&mut values, keep, len);
+        for (k, n) in path.iter().enumerate() {
+            let (action, args) = {
+                let tree = world.tree.borrow();
+                let (action, args) = tree.action(*n);
+                (action, args.clone())
+            };
+            let name = world.domain.actions[action as usize].name;
+            values.push(self.value_of(lua, world, Term::Str(name))?);
+            values.push(Value::Integer(args.len() as i64));
+            for term in args.iter() {
+                values.push(self.value_of(lua, world, *term)?);
+            }
+            if values.len() >= CHUNK_VALUES && k + 1 < path.len() {
+                self.move_situation
+                    .call::<()>(MultiValue::from_vec(std::mem::take(&mut values)))
+                    .map_err(host_error)?;
+                let appended = keep + k + 1;
+                header(&mut values, appended, appended);
+            }
+        }
+        self.move_situation
+            .call::<()>(MultiValue::from_vec(values))
+            .map_err(host_error)
     }
 
     /// A pooled situation table moved to `node` and pinned; its index in the pool.
@@ -282,39 +321,7 @@ impl LuaHost {
                 let common = tree.common_ancestor(from, node);
                 (tree.depth(common) as usize, tree.path_down(common, node))
             };
-            // table, keep, len, then per action: name, nargs, args...; in chunks of a bounded
-            // number of values (the hosts' stack limits), each appending after the last.
-            const CHUNK_VALUES: usize = 1000;
-            let mut values = Vec::with_capacity(3 + path.len().min(CHUNK_VALUES / 2) * 4);
-            let header = |values: &mut Vec<Value>, keep: usize, len: usize| {
-                values.push(Value::Table(table.clone()));
-                values.push(Value::Integer(keep as i64));
-                values.push(Value::Integer(len as i64));
-            };
-            header(&mut values, keep, len);
-            for (k, n) in path.iter().enumerate() {
-                let (action, args) = {
-                    let tree = world.tree.borrow();
-                    let (action, args) = tree.action(*n);
-                    (action, args.clone())
-                };
-                let name = world.domain.actions[action as usize].name;
-                values.push(self.value_of(lua, world, Term::Str(name))?);
-                values.push(Value::Integer(args.len() as i64));
-                for term in args.iter() {
-                    values.push(self.value_of(lua, world, *term)?);
-                }
-                if values.len() >= CHUNK_VALUES && k + 1 < path.len() {
-                    self.move_situation
-                        .call::<()>(MultiValue::from_vec(std::mem::take(&mut values)))
-                        .map_err(host_error)?;
-                    let appended = keep + k + 1;
-                    header(&mut values, appended, appended);
-                }
-            }
-            self.move_situation
-                .call::<()>(MultiValue::from_vec(values))
-                .map_err(host_error)?;
+            self.fill(lua, world, &table, keep, len, &path)?;
             let mut sits = self.sits.borrow_mut();
             sits[index].node = node;
             sits[index].len = keep + path.len();
@@ -469,7 +476,10 @@ impl Host for LuaHost {
                 Self::show_args(world, args)
             )
         };
-        let result = self.call(world, decl.poss, values, Some(node), origin)?;
+        // A Poss declared without a parameter for s cannot see it: no table is moved.
+        let sees_s = world.domain.sees(decl.poss, args.len() + 1);
+        let node = sees_s.then_some(node);
+        let result = self.call(world, decl.poss, values, node, origin)?;
         Ok(!matches!(result, Value::Nil | Value::Boolean(false)))
     }
 
@@ -516,6 +526,14 @@ impl Host for LuaHost {
                 Self::show_args(world, args)
             )
         };
+        // An axiom declared without parameters for prev or s cannot see them: an empty prev
+        // is passed and no situation table moved.
+        let prev: &[Tuple] = if world.domain.sees(axiom, args.len() + 1) {
+            prev
+        } else {
+            &[]
+        };
+        let sees_s = world.domain.sees(axiom, args.len() + 2);
         // f, nargs, arity, nprev, s, args..., prev (flat terms, a table, or a boolean).
         let flat_prev = arity > 0 && prev.len() * arity <= FLAT_PREV_LIMIT;
         let mut values =
@@ -543,7 +561,7 @@ impl Host for LuaHost {
         } else {
             values.push(Value::Table(self.build_list(&lua, world, arity, prev)?));
         }
-        let (guard, sit) = self.begin_call(&lua, world, Some(node))?;
+        let (guard, sit) = self.begin_call(&lua, world, sees_s.then_some(node))?;
         values[4] = sit;
         let result = self
             .effect_helper
