@@ -190,7 +190,8 @@ function helpers.invoke(f, ...)
   return false, tostring(r)
 end
 -- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
--- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero. A
+-- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero (kind
+-- 4: any table will do, its contents are read again). A
 -- table without a metatable is read with plain indexing and #, which are raw then.
 local mtype = math.type or function() return nil end
 local function same_number(v, e)
@@ -224,7 +225,9 @@ function helpers.unchanged(reads, env)
         if v ~= e then return false end
       elseif kind == 2 then
         if not rawequal(v, e) then return false end
-      elseif not (type(v) == "number" and same_number(v, e)) then
+      elseif kind == 3 then
+        if not (type(v) == "number" and same_number(v, e)) then return false end
+      elseif type(v) ~= "table" then
         return false
       end
     end
@@ -258,6 +261,68 @@ function helpers.visible_params(axioms, n)
     end
   end
   return counts
+end
+-- The check `unchanged` makes, compiled for one list of reads: a Lua function(env) that
+-- returns true or false, or "slow" when one of the tables now has a metatable (then
+-- `unchanged` decides, raw). Straight-line code with the keys and lengths inlined runs
+-- several times faster than the loop. nil for lists too long to compile.
+local load_source = loadstring or load
+local function key_source(key, slot)
+  if type(key) == "number" and key == math.floor(key) and key > -2 ^ 52 and key < 2 ^ 52
+      and (not math.type or math.type(key) == "integer") then
+    return string.format("%d", key)
+  end
+  return "R[" .. slot .. "]"
+end
+function helpers.compile_unchanged(reads)
+  local n = reads.n
+  if n > 60000 then return nil end
+  local out, m = {}, 0
+  local function emit(text) m = m + 1; out[m] = text end
+  emit("local R, rawequal, getmetatable, next, type, same_number = ...\n")
+  emit("return function(env)\nlocal t, v\n")
+  local first = 2 + 2 * reads[1]
+  local i = first
+  while i <= n do
+    emit("if getmetatable(R[" .. i .. "]) ~= nil then return 'slow' end\n")
+    i = i + 4 + 3 * reads[i + 3]
+  end
+  local k = 2
+  for _ = 1, reads[1] do
+    emit("v = env[R[" .. k .. "]] if not rawequal(v, R[" .. (k + 1) .. "]) or (type(v) == 'number'"
+      .. " and not same_number(v, R[" .. (k + 1) .. "])) then return false end\n")
+    k = k + 2
+  end
+  i = first
+  while i <= n do
+    local len, count, gets = reads[i + 1], reads[i + 2], reads[i + 3]
+    emit("t = R[" .. i .. "]\n")
+    if len then emit("if #t ~= " .. len .. " then return false end\n") end
+    if count then
+      emit("v = 0 for _ in next, t do v = v + 1 end if v ~= " .. count .. " then return false end\n")
+    end
+    local g = i + 4
+    for _ = 1, gets do
+      local key, kind = key_source(reads[g], g), reads[g + 1]
+      local e = "R[" .. (g + 2) .. "]"
+      if kind == 1 then
+        emit("if t[" .. key .. "] ~= " .. e .. " then return false end\n")
+      elseif kind == 2 then
+        emit("if not rawequal(t[" .. key .. "], " .. e .. ") then return false end\n")
+      elseif kind == 4 then
+        emit("if type(t[" .. key .. "]) ~= 'table' then return false end\n")
+      else
+        emit("v = t[" .. key .. "] if type(v) ~= 'number' or not same_number(v, " .. e
+          .. ") then return false end\n")
+      end
+      g = g + 3
+    end
+    i = g
+  end
+  emit("return true\nend\n")
+  local chunk = load_source(table.concat(out), "=golog lowering check")
+  if not chunk then return nil end
+  return chunk(reads, rawequal, getmetatable, next, type, same_number)
 end
 -- Moves a pooled situation table: drops the entries after `keep` (of `len`), then appends
 -- one new {name, args} per action given as name, nargs, args...
@@ -427,7 +492,9 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
     let Value::Table(program_table) = &program else {
         unreachable!("checked above")
     };
-    let (lowered, start) = match shared.lowerings.find(lua, program_table, &opts.env)? {
+    let helpers = shared.helpers(lua)?;
+    let found = shared.lowerings.find(&helpers, program_table, &opts.env)?;
+    let (lowered, start) = match found {
         Some(mut lowered) => {
             let start = {
                 let mut lowerer = Lowerer::fixed(lua, &lowered.domain, &mut lowered.interner);

@@ -171,17 +171,15 @@ fn expect_length(t: &Table, path: &str, low: usize, high: usize, shape: &str) ->
 /// A fluent's `initially` given as a value, checked and read (its error is kept, to be raised
 /// when the value is first needed: SPEC §15 rule 20).
 pub fn initial_value(
-    lua: &Lua,
+    flatten: &mlua::Function,
     value: &Value,
     arity: usize,
     fluent_name: &str,
     interner: &mut Interner,
 ) -> Result<Result<Vec<crate::term::Tuple>>> {
     let where_ = format!("fluent {fluent_name}: value");
-    let helpers: Table = lua.named_registry_value("golog.helpers").map_err(host)?;
-    let flatten: mlua::Function = helpers.raw_get("flatten").map_err(host)?;
     let cell = std::cell::RefCell::new(std::mem::take(interner));
-    let result = crate::lua_host::read_value(&flatten, value, arity, &where_, &cell, &|_| None);
+    let result = crate::lua_host::read_value(flatten, value, arity, &where_, &cell, &|_| None);
     *interner = cell.into_inner();
     Ok(result)
 }
@@ -436,7 +434,7 @@ pub struct Lowerer<'a> {
     /// The names and slots a `some` formula binds, for `if`/`while` witnesses.
     some_vars: AHashMap<FormulaId, Vec<(StrId, Slot)>>,
     /// The fluents whose `initially` is a value (not a function), with that value.
-    value_initially: Vec<(u32, Value)>,
+    value_initially: Vec<(u32, Table)>,
 }
 
 /// The domain a lowering fills or reads.
@@ -508,8 +506,8 @@ impl<'a> Lowerer<'a> {
         (self.program, domain)
     }
 
-    /// The fluents whose `initially` is a value, with that value (for the lowering cache).
-    pub fn take_value_initially(&mut self) -> Vec<(u32, Value)> {
+    /// The fluents whose `initially` is a value, with their tables (for the lowering cache).
+    pub fn take_value_initially(&mut self) -> Vec<(u32, Table)> {
         std::mem::take(&mut self.value_initially)
     }
 
@@ -619,15 +617,26 @@ impl<'a> Lowerer<'a> {
                 ))
             }
         };
-        let initially_value = raw_field(&t, "initially")?;
+        // A table given as the value is logged as "a table": its contents, and which table
+        // it is, are read again at every call (lowering_cache.rs), so a robot may replace it.
+        let initially_value = read_log::unrecorded(|| raw_field(&t, "initially"))?;
+        read_log::note(|| match &initially_value {
+            Value::Table(_) => Read::AnyTable(t.clone(), Key::Str(b"initially".to_vec())),
+            other => Read::Get(t.clone(), Key::Str(b"initially".to_vec()), other.clone()),
+        });
         let initially = match initially_value {
             Value::Nil => return Err(Error::at(path, "missing initially")),
             Value::Function(_) => Initially::Function(self.store_axiom(initially_value)?),
             value => {
                 let fluent = self.domain.get().fluents.len() as u32;
-                self.value_initially.push((fluent, value.clone()));
+                self.value_initially.push((fluent, t.clone()));
+                let helpers: Table = self
+                    .lua
+                    .named_registry_value("golog.helpers")
+                    .map_err(host)?;
+                let flatten: mlua::Function = helpers.raw_get("flatten").map_err(host)?;
                 Initially::Value(initial_value(
-                    self.lua,
+                    &flatten,
                     &value,
                     arity,
                     &text,

@@ -24,6 +24,7 @@ use crate::ast::{Program, StmtId};
 use crate::domain::{Domain, Initially};
 use crate::error::{Error, Result};
 use crate::lower::initial_value;
+use crate::lua_host::Helpers;
 use crate::read_log::{Key, Read};
 use crate::term::Interner;
 
@@ -45,8 +46,9 @@ pub struct Lowered {
     pub axioms: Table,
     pub root: StmtId,
     pub frame_size: usize,
-    /// The fluents whose `initially` is a value, with that value (read again at every call).
-    pub value_initially: Vec<(u32, Value)>,
+    /// The fluents whose `initially` is a value, with their declaration tables (the value
+    /// is read again from there at every call).
+    pub value_initially: Vec<(u32, Table)>,
 }
 
 struct Entry {
@@ -54,7 +56,18 @@ struct Entry {
     env: Table,
     /// The reads, flat: see `encode`.
     reads: Table,
+    check: Check,
     lowered: Lowered,
+}
+
+/// How an entry's reads are checked: by the `unchanged` loop until the entry has been
+/// reused twice, then by a Lua function compiled for them (`compile_unchanged`), so that a
+/// domain that changes at every call does not pay for compiling.
+#[derive(Clone)]
+enum Check {
+    Interpreted { hits: u32 },
+    Compiled(Function),
+    Uncompilable,
 }
 
 #[derive(Default)]
@@ -65,7 +78,7 @@ pub struct LoweringCache {
 impl LoweringCache {
     /// The kept lowering of `program` in `env`, if nothing it read has changed; its
     /// table-valued `initially` values are read again.
-    pub fn find(&self, lua: &Lua, program: &Table, env: &Table) -> Result<Option<Lowered>> {
+    pub fn find(&self, helpers: &Helpers, program: &Table, env: &Table) -> Result<Option<Lowered>> {
         let found = {
             let entries = self.entries.borrow();
             entries
@@ -74,15 +87,38 @@ impl LoweringCache {
                     e.program.to_pointer() == program.to_pointer()
                         && e.env.to_pointer() == env.to_pointer()
                 })
-                .map(|i| (i, entries[i].reads.clone()))
+                .map(|i| (i, entries[i].reads.clone(), entries[i].check.clone()))
         };
-        let Some((index, reads)) = found else {
+        let Some((index, reads, check)) = found else {
             return Ok(None);
         };
-        let unchanged: Function = helper(lua, "unchanged")?;
         // Replaying may run env's metamethods, which may call back into golog: no borrow
         // of the entries is held here.
-        let same: bool = unchanged.call((reads, env.clone())).map_err(host)?;
+        let compiled = match &check {
+            Check::Compiled(f) => match f.call::<Value>(env.clone()).map_err(host)? {
+                Value::Boolean(same) => Some(same),
+                _ => None, // a table has a metatable now: the general check decides
+            },
+            _ => None,
+        };
+        let same = match compiled {
+            Some(same) => same,
+            None => helpers
+                .unchanged
+                .call((reads.clone(), env.clone()))
+                .map_err(host)?,
+        };
+        // An entry reused a second time gets its check compiled (once).
+        let compiled_check = match (&check, same) {
+            (Check::Interpreted { hits }, true) if *hits >= 1 => {
+                let compiled = helpers.compile_unchanged.call::<Option<Function>>(reads);
+                Some(match compiled.map_err(host)? {
+                    Some(f) => Check::Compiled(f),
+                    None => Check::Uncompilable,
+                })
+            }
+            _ => None,
+        };
         let mut entries = self.entries.borrow_mut();
         if index >= entries.len() || entries[index].program.to_pointer() != program.to_pointer() {
             return Ok(None);
@@ -91,11 +127,19 @@ impl LoweringCache {
             entries.remove(index);
             return Ok(None);
         }
-        let entry = entries.remove(index);
+        let mut entry = entries.remove(index);
+        match compiled_check {
+            Some(c) => entry.check = c,
+            None => {
+                if let Check::Interpreted { hits } = &mut entry.check {
+                    *hits += 1;
+                }
+            }
+        }
         let lowered = entry.lowered.clone();
         entries.insert(0, entry);
         drop(entries);
-        Ok(Some(reread_values(lua, lowered)?))
+        Ok(Some(reread_values(&helpers.flatten, lowered)?))
     }
 
     /// Keeps a lowering made with the given reads.
@@ -118,6 +162,7 @@ impl LoweringCache {
                 program,
                 env,
                 reads,
+                check: Check::Interpreted { hits: 0 },
                 lowered,
             },
         );
@@ -126,23 +171,19 @@ impl LoweringCache {
     }
 }
 
-fn helper(lua: &Lua, name: &str) -> Result<Function> {
-    let helpers: Table = lua.named_registry_value("golog.helpers").map_err(host)?;
-    helpers.raw_get(name).map_err(host)
-}
-
 /// A kept lowering with its table-valued `initially` values read again.
-fn reread_values(lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
+fn reread_values(flatten: &Function, mut lowered: Lowered) -> Result<Lowered> {
     if lowered.value_initially.is_empty() {
         return Ok(lowered);
     }
     let mut domain = (*lowered.domain).clone();
-    for (fluent, value) in &lowered.value_initially {
+    for (fluent, table) in &lowered.value_initially {
+        let value: Value = table.raw_get("initially").map_err(host)?;
         let decl = &mut domain.fluents[*fluent as usize];
         let name = lowered.interner.text(decl.name);
         decl.initially = Initially::Value(initial_value(
-            lua,
-            value,
+            flatten,
+            &value,
             decl.arity,
             &name,
             &mut lowered.interner,
@@ -157,7 +198,8 @@ struct TableReads {
     table: Table,
     len: Option<usize>,
     count: Option<usize>,
-    /// Key, kind of value (1: string, boolean, function or nil; 2: table; 3: number), value.
+    /// Key, kind of value (1: string, boolean, function or nil; 2: that table; 3: number;
+    /// 4: any table), value.
     gets: Vec<(Value, i64, Value)>,
 }
 
@@ -185,7 +227,19 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
     };
     for read in reads {
         match read {
-            Read::Get(t, key, value) => {
+            Read::Get(..) | Read::AnyTable(..) => {
+                let (t, key, value, kind) = match read {
+                    Read::Get(t, key, value) => {
+                        let kind = match value {
+                            Value::Table(_) => 2,
+                            Value::Integer(_) | Value::Number(_) => 3,
+                            _ => 1,
+                        };
+                        (t, key, value, kind)
+                    }
+                    Read::AnyTable(t, key) => (t, key, Value::Nil, 4),
+                    _ => unreachable!("matched above"),
+                };
                 let p = t.to_pointer() as usize;
                 let key = match key {
                     Key::Int(i) => {
@@ -203,11 +257,6 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
                         key
                     }
                     Key::Value(key) => key,
-                };
-                let kind = match value {
-                    Value::Table(_) => 2,
-                    Value::Integer(_) | Value::Number(_) => 3,
-                    _ => 1,
                 };
                 let g = group(&t, &mut groups);
                 groups[g].gets.push((key, kind, value));

@@ -53,6 +53,8 @@ pub struct Helpers {
     pub flatten: Function,
     pub effect: Function,
     pub move_situation: Function,
+    pub unchanged: Function,
+    pub compile_unchanged: Function,
 }
 
 impl Shared {
@@ -71,6 +73,8 @@ impl Shared {
             flatten: get("flatten")?,
             effect: get("effect")?,
             move_situation: get("move_situation")?,
+            unchanged: get("unchanged")?,
+            compile_unchanged: get("compile_unchanged")?,
         });
         Ok(self.helpers.get_or_init(|| helpers).clone())
     }

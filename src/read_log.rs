@@ -24,6 +24,8 @@ pub enum Key {
 pub enum Read {
     /// `rawget(table, key)` gave the value.
     Get(Table, Key, Value),
+    /// `rawget(table, key)` gave a table; which one does not matter (it is read again).
+    AnyTable(Table, Key),
     /// The raw length of the table.
     Len(Table, usize),
     /// The number of keys `next` finds in the table (their values are `Get`s).

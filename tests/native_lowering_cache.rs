@@ -4,6 +4,7 @@
 //! `Do` with the same program table; the second call's outcome (trace and failure flag, or
 //! the error) must equal the outcome in a state where the change was made before any call,
 //! and must differ from the first call's outcome (so a cache that missed the change fails).
+//! The main test checks with the compiled check; `changing_back_is_seen_too` with the loop.
 
 mod native_common;
 use native_common::*;
@@ -70,6 +71,21 @@ const CASES: &[Case] = &[
         change: "table.insert(on.initially, {'1'})",
     },
     Case {
+        name: "initially value replaced by another table",
+        setup: "on.initially = {{'3'}, {'5'}}",
+        change: "on.initially = {{'5'}}",
+    },
+    Case {
+        name: "initially value replaced by a function",
+        setup: "on.initially = {{'3'}, {'5'}}",
+        change: "on.initially = function() return {{'3'}} end",
+    },
+    Case {
+        name: "initially value replaced by a bad value",
+        setup: "on.initially = {{'3'}, {'5'}}",
+        change: "on.initially = {{'3', '4'}}",
+    },
+    Case {
         name: "initially tuple changed in place",
         setup: "on.initially = {{'3'}, {'5'}}",
         change: "on.initially[1][1] = '2'",
@@ -130,6 +146,12 @@ const CASES: &[Case] = &[
         change: "proc_park[3] = {}",
     },
     Case {
+        name: "a body gets a metatable, then loses a statement",
+        setup: "",
+        change: "setmetatable(proc_serve[2], {__index = function() return {'close', {}} end, \
+                 __len = function() return 4 end}); proc_serve[2][4] = nil",
+    },
+    Case {
         name: "program changed in place",
         setup: "",
         change: "prog[1][1] = 'proc_park'",
@@ -177,8 +199,12 @@ fn a_change_between_calls_is_seen_as_by_a_fresh_state() -> mlua::Result<()> {
     for case in CASES {
         let cached = state(case.setup)?;
         let before: String = eval(&cached, "return outcome()")?;
-        let again: String = eval(&cached, "return outcome()")?;
-        assert_eq!(before, again, "{}: the same call twice differs", case.name);
+        // Three calls before the change: the third reuses the lowering with the check
+        // compiled (lowering_cache.rs), so the change below meets the compiled check.
+        for _ in 0..2 {
+            let again: String = eval(&cached, "return outcome()")?;
+            assert_eq!(before, again, "{}: the same call again differs", case.name);
+        }
         cached.load(case.change).exec()?;
         let after: String = eval(&cached, "return outcome()")?;
 
