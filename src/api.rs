@@ -524,13 +524,15 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
                 frame_size,
                 value_initially,
             };
-            shared.lowerings.keep(
-                lua,
-                program_table.clone(),
-                opts.env.clone(),
-                reads,
-                lowered.clone(),
-            )?;
+            if let Some(reads) = reads {
+                shared.lowerings.keep(
+                    lua,
+                    program_table.clone(),
+                    opts.env.clone(),
+                    reads,
+                    lowered.clone(),
+                )?;
+            }
             (lowered, start)
         }
     };

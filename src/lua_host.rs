@@ -231,6 +231,9 @@ impl LuaHost {
         let string = lua
             .create_string(world.interner.borrow().bytes(id))
             .map_err(host_error)?;
+        if index >= MAX_CACHED {
+            return Ok(Value::String(string));
+        }
         let mut strings = self.strings.borrow_mut();
         if strings.len() <= index {
             strings.resize(index + 1, None);
@@ -340,6 +343,9 @@ impl LuaHost {
             return Ok(f.clone());
         }
         let function: Value = self.axioms.raw_get(axiom).map_err(host_error)?;
+        if index >= MAX_CACHED {
+            return Ok(function);
+        }
         let mut fns = self.axiom_fns.borrow_mut();
         if fns.len() <= index {
             fns.resize(index + 1, None);
@@ -634,6 +640,10 @@ impl Host for LuaHost {
         }
     }
 }
+
+/// How many strings and axiom functions one host keeps references to (the first ids): Lua
+/// 5.1 and LuaJIT cap the references a C function may hold at about 8000.
+const MAX_CACHED: usize = 1024;
 
 /// The most terms of `prev` passed to the effect helper as values (within every host's
 /// stack limits); a larger `prev` is built as a table first.

@@ -34,15 +34,30 @@ pub enum Read {
     Env(String, Value),
 }
 
+/// The most reads one recording keeps. Each holds up to three Lua references, and Lua 5.1
+/// and LuaJIT cap the references a C function may hold at about 8000; a lowering that
+/// reads more is not kept (a program that large costs its lowering anyway).
+pub const MAX_READS: usize = 1500;
+
+/// The reads of the recording in progress; `None` inside once it went past [`MAX_READS`].
+struct Log {
+    reads: Option<Vec<Read>>,
+}
+
 thread_local! {
-    static LOG: RefCell<Option<Vec<Read>>> = const { RefCell::new(None) };
+    static LOG: RefCell<Option<Log>> = const { RefCell::new(None) };
 }
 
 /// Notes a read if a recording is active; `read` builds it only then.
 pub fn note(read: impl FnOnce() -> Read) {
     LOG.with(|log| {
-        if let Some(reads) = log.borrow_mut().as_mut() {
-            reads.push(read());
+        if let Some(Log { reads }) = log.borrow_mut().as_mut() {
+            match reads {
+                Some(list) if list.len() < MAX_READS => list.push(read()),
+                // Past the limit: the references are released now, not at the end.
+                Some(_) => *reads = None,
+                None => {}
+            }
         }
     });
 }
@@ -50,18 +65,23 @@ pub fn note(read: impl FnOnce() -> Read) {
 /// Records the reads made until [`Recording::finish`] or until dropped (then discarded).
 /// One recording at a time; starting one inside another keeps the outer one's reads apart.
 pub struct Recording {
-    outer: Option<Vec<Read>>,
+    outer: Option<Log>,
 }
 
 impl Recording {
     pub fn start() -> Recording {
-        let outer = LOG.with(|log| log.borrow_mut().replace(Vec::new()));
+        let outer = LOG.with(|log| {
+            log.borrow_mut().replace(Log {
+                reads: Some(Vec::new()),
+            })
+        });
         Recording { outer }
     }
 
-    /// The reads made since the start.
-    pub fn finish(self) -> Vec<Read> {
-        LOG.with(|log| log.borrow_mut().take()).unwrap_or_default()
+    /// The reads made since the start, or `None` when there were more than [`MAX_READS`].
+    pub fn finish(self) -> Option<Vec<Read>> {
+        LOG.with(|log| log.borrow_mut().take())
+            .and_then(|log| log.reads)
     }
 }
 
