@@ -22,6 +22,7 @@ out="target/modules/$host"
 mkdir -p "$out"
 cp "$target_dir/release/libgolog.so" "$out/golog.so"
 strip "$out/golog.so"
+echo "$out/golog.so: $(stat -c %s "$out/golog.so") bytes, stripped (the measurement issue asks for under 1 MiB, 1048576)"
 
 if command -v "$interpreter" >/dev/null; then
   backend=$("$interpreter" -e "package.cpath='$out/?.so;'..package.cpath; local g = require 'golog'; io.write(g.backend)")
