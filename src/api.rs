@@ -327,17 +327,19 @@ end
 -- Moves a pooled situation table: drops the entries after `keep` (of `len`), then appends
 -- one new {name, args} per action given as name, nargs, args...
 function helpers.move_situation(t, keep, len, ...)
-  -- Raw writes: an axiom may have given the table a metatable (SPEC §15 rule 22).
-  local set = getmetatable(t) == nil and function(k, x) t[k] = x end
-    or function(k, x) rawset(t, k, x) end
-  for i = len, keep + 1, -1 do set(i, nil) end
+  -- Raw writes: an axiom may have given the table a metatable (SPEC §15 rule 22); without
+  -- one, plain assignment is raw.
+  local plain = getmetatable(t) == nil
+  for i = len, keep + 1, -1 do
+    if plain then t[i] = nil else rawset(t, i, nil) end
+  end
   local v, n, i, k = { ... }, select("#", ...), 1, keep
   while i <= n do
     local nargs = v[i + 1]
     local args = {}
     for j = 1, nargs do args[j] = v[i + 1 + j] end
     k = k + 1
-    set(k, { v[i], args })
+    if plain then t[k] = { v[i], args } else rawset(t, k, { v[i], args }) end
     i = i + 2 + nargs
   end
 end
