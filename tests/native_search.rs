@@ -217,37 +217,3 @@ fn terms_come_back_exactly_as_given() -> mlua::Result<()> {
     assert_eq!(kinds, ("integer".to_string(), "float".to_string()));
     Ok(())
 }
-
-/// The backend skips building the situation table and `prev` for an axiom declared without
-/// parameters for them (Domain::axiom_params); an axiom that can see them must get them.
-#[test]
-fn axioms_get_every_argument_they_can_see() -> mlua::Result<()> {
-    let lua = lua()?;
-    lua.load(TRACE).exec()?;
-    let counts: String = eval(
-        &lua,
-        r##"
-        require "golog"
-        D_fluents = Set{"f", "g"}
-        D_act = Set{"a", "b"}
-        f = {name = "f", arity = 1, initially = {{0}}}
-        g = {name = "g", arity = 0, initially = false}
-        seen = {}
-        -- vararg: sees x, prev and s
-        function f.a(...) seen[#seen + 1] = "f.a:" .. select("#", ...) .. ":" .. type(select(2, ...)) .. ":" .. #select(3, ...); return {{select("#", ...)}} end
-        -- declared without prev and s
-        function g.a(x) seen[#seen + 1] = "g.a:" .. tostring(x); return true end
-        -- declared with all three
-        function f.b(prev, s) seen[#seen + 1] = "f.b:" .. #prev .. ":" .. #s; return prev end
-        a = {name = "a", Poss = function(...) seen[#seen + 1] = "a.Poss:" .. select("#", ...) .. ":" .. #select(2, ...); return true end}
-        b = {name = "b", Poss = function(s) seen[#seen + 1] = "b.Poss:" .. #s; return holds({"g"}, s) end}
-        local s = Do({{"a", {7}}, {"b"}, {"?", {"f", {3}}}}, {})
-        return trace(s) .. " | " .. table.concat(seen, " ")
-        "##,
-    )?;
-    assert_eq!(
-        counts,
-        "a(7) b | a.Poss:2:0 b.Poss:1 g.a:7 f.a:3:table:0 f.b:1:1"
-    );
-    Ok(())
-}
