@@ -31,6 +31,7 @@ local raw = ...
 local error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable, next =
   error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable, next
 local rawlen = rawlen or function(t) return #t end
+local retract_simple = raw.retract_simple
 local function wrap1(f)
   return function(...)
     local ok, a = f(...)
@@ -127,8 +128,6 @@ function M.Retract(v, list)
   if type(list) ~= "table" then
     error("golog: bad argument #2 to 'Retract' (table expected, got " .. describe(list) .. ")", 2)
   end
-  local n = check_list(list, "Retract")
-  local kept = 0
   -- x: the non-table that v is or holds alone; then an item equals v exactly when it is x
   -- or a one-element table holding x (rule 30), and == on a non-table is raw.
   local x, simple = v, type(v) ~= "table"
@@ -136,6 +135,14 @@ function M.Retract(v, list)
     x = rawget(v, 1)
     simple = type(x) ~= "table"
   end
+  if simple and retract_simple then
+    -- The loop in Rust (raw_lua.rs): the first nil's index, or the list compacted.
+    local hole = retract_simple(list, x)
+    if hole then error("golog: Retract[" .. hole .. "]: nil in a list", 2) end
+    return list
+  end
+  local n = check_list(list, "Retract")
+  local kept = 0
   if simple and getmetatable(list) == nil then
     -- Without a metatable, indexing the list is raw; `item == x` is raw for a non-table x.
     for i = 1, n do
@@ -346,12 +353,9 @@ end
 -- An effect axiom's call in one crossing: builds prev (new tuples of `arity` terms from
 -- the flat terms after the action's `nargs` arguments, or the ready table `...`[nargs + 1]
 -- when nprev is -1, or the boolean there for arity 0), calls f(args..., prev, s) under
--- pcall, and checks and flattens the value it returns. Results: true, n, terms... (the
--- value's n terms, flat); true, -1, flat (a table, for a large value); true, -2, value
--- (arity 0: the value as returned); false, message (f raised); nil, what is wrong (as
--- flatten says).
+-- pcall. Results: true, the value as returned (Rust checks and reads it: raw_lua.rs);
+-- false, message (f raised).
 local unpack = table.unpack or unpack
-local FLAT_RESULTS = 2000
 function helpers.effect(f, nargs, arity, nprev, s, ...)
   local v = { ... }
   local prev
@@ -379,40 +383,7 @@ function helpers.effect(f, nargs, arity, nprev, s, ...)
   v[nargs + 2] = s
   local ok, r = pcall(f, unpack(v, 1, nargs + 2))
   if not ok then return false, tostring(r) end
-  if arity == 0 then return true, -2, r end
-  local flat, code, i, j, got = helpers.flatten(r, arity)
-  if not flat then return nil, code, i, j, got end
-  local n = #flat
-  if n <= FLAT_RESULTS then return true, n, unpack(flat, 1, n) end
-  return true, -1, flat
-end
--- A value of arity >= 1 checked (SPEC §15 rule 21) and flattened: the flat list of its
--- terms, or nil and what is wrong (code, index, index or length, type).
-function helpers.flatten(v, arity)
-  if v == nil or v == false then return {} end
-  if type(v) ~= "table" then return nil, "value", 0, 0, describe(v) end
-  -- Without a metatable, plain indexing and # are raw (and cheaper than the functions).
-  local plain_list = getmetatable(v) == nil
-  local flat, n = {}, 0
-  for i = 1, plain_list and #v or rawlen(v) do
-    local t
-    if plain_list then t = v[i] else t = rawget(v, i) end
-    if type(t) ~= "table" then return nil, "tuple", i, 0, describe(t) end
-    local plain = getmetatable(t) == nil
-    local len = plain and #t or rawlen(t)
-    if len ~= arity then return nil, "length", i, len, "" end
-    for j = 1, arity do
-      local x
-      if plain then x = t[j] else x = rawget(t, j) end
-      local tx = type(x)
-      if not (tx == "string" or tx == "boolean" or (tx == "number" and x == x)) then
-        return nil, "term", i, j, describe(x)
-      end
-      n = n + 1
-      flat[n] = x
-    end
-  end
-  return flat
+  return true, r
 end
 return M, helpers
 "##;
@@ -495,7 +466,9 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
         unreachable!("checked above")
     };
     let helpers = shared.helpers(lua)?;
-    let found = shared.lowerings.find(&helpers, program_table, &opts.env)?;
+    let found = shared
+        .lowerings
+        .find(lua, &helpers, program_table, &opts.env)?;
     let (lowered, start) = match found {
         Some(mut lowered) => {
             let start = {
@@ -748,7 +721,10 @@ fn has_fval_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
             let world = &active.world;
             let query = {
                 let mut interner = world.interner.borrow_mut();
-                atom_query_in(&atom, &world.domain, &mut interner)?
+                match crate::raw_lua::atom_query(lua, &atom, &world.domain, &mut interner) {
+                    Some(query) => query,
+                    None => atom_query_in(&atom, &world.domain, &mut interner)?,
+                }
             };
             return answer(lua, world, &active.host, node, query);
         }
@@ -874,6 +850,11 @@ pub fn register(lua: &Lua) -> mlua::Result<Table> {
             entry(lua, || implementation(lua, &args))
         })?;
         raw.raw_set(name, function)?;
+    }
+    // On LuaJIT the Lua loop, which the JIT compiles, is faster than a C function (which
+    // it cannot compile); benches/README.md, "Where the time goes".
+    if !cfg!(feature = "luajit") {
+        raw.raw_set("retract_simple", crate::raw_lua::retract_function(lua)?)?;
     }
     let (module, helpers): (Table, Table) = lua.load(WRAPPERS).set_name("=golog").call(raw)?;
     lua.set_named_registry_value("golog.helpers", helpers)?;

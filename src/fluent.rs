@@ -14,7 +14,7 @@
 //! the exact reverse of redo, and slot numbers are reassigned identically), so an
 //! enumeration suspended at a slot can resume there after the cursor moved away and back.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use ahash::{AHashMap, AHashSet};
@@ -261,7 +261,18 @@ impl FluentStore {
                     let cursor = cell.try_borrow().map_err(|_| busy())?;
                     cursor.iter().map(|(_, t)| t.clone()).collect()
                 };
+                // A value usually comes back as prev with a few tuples removed or appended,
+                // in prev's order: the prev tuples just after the last one matched are tried
+                // before the index.
+                let next = Cell::new(0);
                 let reuse = |terms: &[Term]| -> Option<Tuple> {
+                    let start = next.get();
+                    for (k, tuple) in prev.iter().enumerate().skip(start).take(2) {
+                        if identical(tuple, terms) {
+                            next.set(k + 1);
+                            return Some(tuple.clone());
+                        }
+                    }
                     let cursor = cell.try_borrow().ok()?;
                     let (tuple, _) = cursor.index.get_key_value(terms)?;
                     identical(tuple, terms).then(|| tuple.clone())

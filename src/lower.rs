@@ -171,7 +171,7 @@ fn expect_length(t: &Table, path: &str, low: usize, high: usize, shape: &str) ->
 /// A fluent's `initially` given as a value, checked and read (its error is kept, to be raised
 /// when the value is first needed: SPEC §15 rule 20).
 pub fn initial_value(
-    flatten: &mlua::Function,
+    lua: &Lua,
     value: &Value,
     arity: usize,
     fluent_name: &str,
@@ -179,7 +179,7 @@ pub fn initial_value(
 ) -> Result<Result<Vec<crate::term::Tuple>>> {
     let where_ = format!("fluent {fluent_name}: value");
     let cell = std::cell::RefCell::new(std::mem::take(interner));
-    let result = crate::lua_host::read_value(flatten, value, arity, &where_, &cell, &|_| None);
+    let result = crate::lua_host::read_value(lua, value, arity, &where_, &cell, &|_| None);
     *interner = cell.into_inner();
     Ok(result)
 }
@@ -630,13 +630,8 @@ impl<'a> Lowerer<'a> {
             value => {
                 let fluent = self.domain.get().fluents.len() as u32;
                 self.value_initially.push((fluent, t.clone()));
-                let helpers: Table = self
-                    .lua
-                    .named_registry_value("golog.helpers")
-                    .map_err(host)?;
-                let flatten: mlua::Function = helpers.raw_get("flatten").map_err(host)?;
                 Initially::Value(initial_value(
-                    &flatten,
+                    self.lua,
                     &value,
                     arity,
                     &text,

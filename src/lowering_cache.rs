@@ -78,7 +78,13 @@ pub struct LoweringCache {
 impl LoweringCache {
     /// The kept lowering of `program` in `env`, if nothing it read has changed; its
     /// table-valued `initially` values are read again.
-    pub fn find(&self, helpers: &Helpers, program: &Table, env: &Table) -> Result<Option<Lowered>> {
+    pub fn find(
+        &self,
+        lua: &Lua,
+        helpers: &Helpers,
+        program: &Table,
+        env: &Table,
+    ) -> Result<Option<Lowered>> {
         let found = {
             let entries = self.entries.borrow();
             entries
@@ -139,7 +145,7 @@ impl LoweringCache {
         let lowered = entry.lowered.clone();
         entries.insert(0, entry);
         drop(entries);
-        Ok(Some(reread_values(&helpers.flatten, lowered)?))
+        Ok(Some(reread_values(lua, lowered)?))
     }
 
     /// Keeps a lowering made with the given reads.
@@ -172,7 +178,7 @@ impl LoweringCache {
 }
 
 /// A kept lowering with its table-valued `initially` values read again.
-fn reread_values(flatten: &Function, mut lowered: Lowered) -> Result<Lowered> {
+fn reread_values(lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
     if lowered.value_initially.is_empty() {
         return Ok(lowered);
     }
@@ -182,7 +188,7 @@ fn reread_values(flatten: &Function, mut lowered: Lowered) -> Result<Lowered> {
         let decl = &mut domain.fluents[*fluent as usize];
         let name = lowered.interner.text(decl.name);
         decl.initially = Initially::Value(initial_value(
-            flatten,
+            lua,
             &value,
             decl.arity,
             &name,

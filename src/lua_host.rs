@@ -18,6 +18,7 @@ use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
 use crate::error::{Error, Result};
 use crate::lower::describe;
+use crate::raw_lua;
 use crate::situation::NodeId;
 use crate::term::{Interner, Term, Tuple};
 use crate::world::{Host, World};
@@ -50,7 +51,6 @@ pub struct Shared {
 pub struct Helpers {
     pub invoke: Function,
     pub build: Function,
-    pub flatten: Function,
     pub effect: Function,
     pub move_situation: Function,
     pub unchanged: Function,
@@ -70,7 +70,6 @@ impl Shared {
         let helpers = Rc::new(Helpers {
             invoke: get("invoke")?,
             build: get("build")?,
-            flatten: get("flatten")?,
             effect: get("effect")?,
             move_situation: get("move_situation")?,
             unchanged: get("unchanged")?,
@@ -123,7 +122,6 @@ pub struct LuaHost {
     axioms: Table,
     invoke: Function,
     build: Function,
-    flatten: Function,
     effect_helper: Function,
     env: Table,
     /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
@@ -174,7 +172,6 @@ impl LuaHost {
             axioms,
             invoke: helpers.invoke.clone(),
             build: helpers.build.clone(),
-            flatten: helpers.flatten.clone(),
             effect_helper: helpers.effect.clone(),
             env,
             search,
@@ -502,14 +499,10 @@ impl Host for LuaHost {
                 let origin = || format!("{name}.initially()");
                 let value = self.call(world, *axiom, Vec::new(), None, origin)?;
                 let where_ = format!("fluent {name}: value");
-                read_value(
-                    &self.flatten,
-                    &value,
-                    decl.arity,
-                    &where_,
-                    &world.interner,
-                    &|_| None,
-                )
+                let lua = self.lua()?;
+                read_value(&lua, &value, decl.arity, &where_, &world.interner, &|_| {
+                    None
+                })
             }
         }
     }
@@ -592,51 +585,13 @@ impl Host for LuaHost {
         let status = results.next().unwrap_or(Value::Nil);
         let second = results.next().unwrap_or(Value::Nil);
         match status {
-            Value::Boolean(false) => Err(Error::Axiom {
+            Value::Boolean(true) => {
+                read_value(&lua, &second, arity, &where_(), &world.interner, reuse)
+            }
+            _ => Err(Error::Axiom {
                 origin: origin(),
                 message: message_text(&second),
             }),
-            Value::Boolean(true) => match second {
-                Value::Integer(-2) => {
-                    let value = results.next().unwrap_or(Value::Nil);
-                    read_value(&self.flatten, &value, 0, &where_(), &world.interner, reuse)
-                }
-                Value::Integer(-1) => {
-                    let Some(Value::Table(flat)) = results.next() else {
-                        return Err(Error::Host("effect helper: no flat table".into()));
-                    };
-                    read_flat_table(&flat, arity, &world.interner, reuse)
-                }
-                _ => {
-                    let mut terms = Vec::with_capacity(results.len());
-                    {
-                        let mut interner = world
-                            .interner
-                            .try_borrow_mut()
-                            .map_err(|_| Error::Host("interner busy".into()))?;
-                        for v in results {
-                            if let Some(term) = crate::lower::to_term(&v, &mut interner) {
-                                terms.push(term);
-                            }
-                        }
-                    }
-                    Ok(tuples_of(&terms, arity, reuse))
-                }
-            },
-            _ => {
-                let mut rest = results;
-                let i = as_index(&rest.next());
-                let j = as_index(&rest.next());
-                let got = match rest.next() {
-                    Some(Value::String(s)) => s.to_string_lossy(),
-                    _ => String::new(),
-                };
-                let code = match &second {
-                    Value::String(s) => s.to_string_lossy(),
-                    _ => String::new(),
-                };
-                Err(value_error(&where_(), &code, i, j, &got, arity))
-            }
         }
     }
 }
@@ -656,15 +611,7 @@ fn message_text(message: &Value) -> String {
     }
 }
 
-fn as_index(v: &Option<Value>) -> i64 {
-    match v {
-        Some(Value::Integer(i)) => *i,
-        Some(Value::Number(f)) => *f as i64,
-        _ => 0,
-    }
-}
-
-/// The message for a value the `flatten` helper rejected (`code` says what is wrong).
+/// The message for a value [`raw_lua::flatten`] rejected (`code` says what is wrong).
 fn value_error(where_: &str, code: &str, i: i64, j: i64, got: &str, arity: usize) -> Error {
     Error::Value(match code {
         "value" => format!("{where_}: value must be a list of tuples, got {got}"),
@@ -682,34 +629,11 @@ fn tuples_of(terms: &[Term], arity: usize, reuse: &dyn Fn(&[Term]) -> Option<Tup
         .collect()
 }
 
-/// A flat list of checked terms (from `flatten`) as tuples.
-fn read_flat_table(
-    flat: &Table,
-    arity: usize,
-    interner: &RefCell<Interner>,
-    reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-) -> Result<Vec<Tuple>> {
-    let mut terms: Vec<Term> = Vec::with_capacity(flat.raw_len());
-    {
-        let mut interner = interner
-            .try_borrow_mut()
-            .map_err(|_| Error::Host("interner busy".into()))?;
-        flat.for_each_value::<Value>(|v| {
-            if let Some(term) = crate::lower::to_term(&v, &mut interner) {
-                terms.push(term);
-            }
-            Ok(())
-        })
-        .map_err(host_error)?;
-    }
-    Ok(tuples_of(&terms, arity, reuse))
-}
-
 /// Checks a value that the domain gave for a fluent (SPEC §15 rule 21) and reads it into
-/// tuples, through the Lua helper `flatten`. `where_` names it in messages (`fluent on:
+/// tuples (raw, in [`raw_lua::flatten`]). `where_` names it in messages (`fluent on:
 /// value`); `reuse` gives an existing tuple equal to new terms, to share it.
 pub fn read_value(
-    flatten: &Function,
+    lua: &Lua,
     value: &Value,
     arity: usize,
     where_: &str,
@@ -726,26 +650,19 @@ pub fn read_value(
             ))),
         };
     }
-    type Flattened = (
-        Option<Table>,
-        Option<String>,
-        Option<i64>,
-        Option<i64>,
-        Option<String>,
-    );
-    let (flat, code, i, j, got): Flattened = flatten
-        .call((value.clone(), arity as i64))
-        .map_err(host_error)?;
-    let Some(flat) = flat else {
-        let (i, j, got) = (i.unwrap_or(0), j.unwrap_or(0), got.unwrap_or_default());
-        return Err(value_error(
-            where_,
-            code.as_deref().unwrap_or(""),
-            i,
-            j,
-            &got,
-            arity,
-        ));
+    let table = match value {
+        Value::Nil | Value::Boolean(false) => return Ok(Vec::new()),
+        Value::Table(table) => table,
+        other => return Err(value_error(where_, "value", 0, 0, describe(other), arity)),
     };
-    read_flat_table(&flat, arity, interner, reuse)
+    let flat = {
+        let mut interner = interner
+            .try_borrow_mut()
+            .map_err(|_| Error::Host("interner busy".into()))?;
+        raw_lua::flatten(lua, table, arity, &mut interner).map_err(host_error)?
+    };
+    match flat {
+        Ok(terms) => Ok(tuples_of(&terms, arity, reuse)),
+        Err(bad) => Err(value_error(where_, bad.code, bad.i, bad.j, bad.got, arity)),
+    }
 }
