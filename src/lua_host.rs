@@ -239,14 +239,48 @@ impl LuaHost {
         Ok(Value::String(string))
     }
 
-    /// A new situation table for `node`, laid out like `Do`'s result (every entry new).
+    /// A situation table for `node` that the caller keeps (`Do`'s `s2`): a free pooled table
+    /// moved there and taken out of the pool, or a new one. Its entries are tables this call
+    /// made; axioms handed it could use it only while their call ran (SPEC §9, rule 22).
     pub fn situation_table(&self, lua: &Lua, world: &World, node: NodeId) -> Result<Table> {
+        let free = {
+            let mut sits = self.sits.borrow_mut();
+            let free = sits.iter().position(|sit| sit.pinned == 0);
+            free.map(|i| sits.remove(i))
+        };
+        if let Some(sit) = free {
+            self.move_table(lua, world, &sit.table, sit.node, sit.len, node)?;
+            return Ok(sit.table);
+        }
         let history = world.tree.borrow().history(node);
         let table = lua
             .create_table_with_capacity(history.len(), 0)
             .map_err(host_error)?;
         self.fill(lua, world, &table, 0, 0, &history)?;
         Ok(table)
+    }
+
+    /// Moves a situation table that stands for `from` (with `len` entries) to `node`; its
+    /// length there.
+    fn move_table(
+        &self,
+        lua: &Lua,
+        world: &World,
+        table: &Table,
+        from: NodeId,
+        len: usize,
+        node: NodeId,
+    ) -> Result<usize> {
+        if from == node {
+            return Ok(len);
+        }
+        let (keep, path) = {
+            let tree = world.tree.borrow();
+            let common = tree.common_ancestor(from, node);
+            (tree.depth(common) as usize, tree.path_down(common, node))
+        };
+        self.fill(lua, world, table, keep, len, &path)?;
+        Ok(keep + path.len())
     }
 
     /// Drops the entries of a situation table after `keep` (of `len`) and appends a new
@@ -320,15 +354,10 @@ impl LuaHost {
             (sit.table.clone(), sit.node, sit.len)
         };
         if from != node {
-            let (keep, path) = {
-                let tree = world.tree.borrow();
-                let common = tree.common_ancestor(from, node);
-                (tree.depth(common) as usize, tree.path_down(common, node))
-            };
-            self.fill(lua, world, &table, keep, len, &path)?;
+            let len = self.move_table(lua, world, &table, from, len, node)?;
             let mut sits = self.sits.borrow_mut();
             sits[index].node = node;
-            sits[index].len = keep + path.len();
+            sits[index].len = len;
         }
         Ok(index)
     }
