@@ -195,6 +195,9 @@ pub unsafe extern "C-unwind" fn retract_simple(state: *mut ffi::lua_State) -> c_
     // allocates; the reads are raw; the stack grows by at most two (C functions get
     // LUA_MINSTACK free slots): nothing here can raise an error.
     ffi::lua_settop(state, 2);
+    if ffi::lua_type(state, 1) != ffi::LUA_TTABLE {
+        return 0; // only the Lua Retract calls this, with a table; anything else: no-op
+    }
     let n = ffi::lua_rawlen(state, 1);
     for i in 1..=n {
         let present = ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer) != ffi::LUA_TNIL;
