@@ -47,24 +47,10 @@ for h in $hosts; do
   cp "target/modules/$h/golog.so" "$tmp/$h/head/golog.so"
 done
 
-cat >"$tmp/run.lua" <<'EOF'
-local workload, size, mode, repeats, cpath = arg[1], tonumber(arg[2]), arg[3], tonumber(arg[4]), arg[5]
-package.cpath = cpath .. "/?.so;" .. package.cpath
-GOLOG_BENCH_F = size
-local w = dofile("benches/workloads/" .. workload .. ".lua")
-local golog = require "golog"
-assert(golog.backend == "native", "instructions.sh: golog.so did not load")
-local function search()
-  if mode == "all" then for _ in golog.solutions(w.program, {}) do end
-  else Do(w.program, {}) end
-end
-search() -- warm-up: the first call lowers; later calls of the same program reuse it
-for _ = 1, repeats do search() end
-EOF
 
 count() { # count HOST_BIN CPATH WORKLOAD SIZE MODE REPEATS -> instructions
   local out="$tmp/cg.out"
-  valgrind --tool=callgrind --callgrind-out-file="$out" "$1" "$tmp/run.lua" "$3" "$4" "$5" "$6" "$2" \
+  valgrind --tool=callgrind --callgrind-out-file="$out" "$1" benches/lua/repeat_search.lua "$3" "$4" "$5" "$6" "$2" \
     >/dev/null 2>"$tmp/valgrind.log" || { grep -v '^==' "$tmp/valgrind.log" >&2; exit 1; }
   sed -n 's/^summary: //p' "$out"
 }

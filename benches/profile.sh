@@ -25,24 +25,10 @@ out=target/profile
 mkdir -p "$out/cpath"
 cp "$lib" "$out/cpath/golog.so"   # unstripped, so callgrind names golog's functions
 
-cat >"$out/run.lua" <<'EOF'
-local workload, size, mode, repeats = arg[1], tonumber(arg[2]), arg[3], tonumber(arg[4])
-package.cpath = arg[5] .. "/?.so;" .. package.cpath
-GOLOG_BENCH_F = size
-local w = dofile("benches/workloads/" .. workload .. ".lua")
-local golog = require "golog"
-assert(golog.backend == "native", "profile.sh: golog.so did not load")
-local function search()
-  if mode == "all" then for _ in golog.solutions(w.program, {}) do end
-  else Do(w.program, {}) end
-end
-search() -- warm-up: the first call lowers; later calls of the same program reuse it
-for _ = 1, repeats do search() end
-EOF
 
 file="$out/callgrind.$workload.$size.$mode"
 valgrind --tool=callgrind --callgrind-out-file="$file" \
-  lua5.4 "$out/run.lua" "$workload" "$size" "$mode" "$repeat" "$out/cpath" 2>"$out/valgrind.log" ||
+  lua5.4 benches/lua/repeat_search.lua "$workload" "$size" "$mode" "$repeat" "$out/cpath" 2>"$out/valgrind.log" ||
   { grep -v "^==" "$out/valgrind.log" >&2; exit 1; }
 total=$(sed -n 's/^summary: //p' "$file")
 echo "case=$workload/$mode/$size searches=$((repeat + 1)) instructions=$total per_search=$((total / (repeat + 1)))"
