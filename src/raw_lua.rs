@@ -1,21 +1,25 @@
-//! The two hot loops that read Lua tables through Lua's C API instead of mlua's handles:
-//! checking and reading a fluent value an axiom returned, and `Retract`'s pass over a list.
+//! The hot loops that read Lua tables through Lua's C API instead of mlua's handles:
+//! checking and reading a fluent value an axiom returned, reading `has_fval`'s atom inside
+//! an axiom, and `Retract`'s pass over a list.
 //!
-//! In: a value table (a list of tuples) and its fluent's arity; for `Retract`, a list and a
-//! non-table term. Out: the value's terms, flat, or what is wrong with it (the same codes the
-//! Lua `flatten` helper gave); the list compacted in place. Invariant: only raw reads
-//! (`lua_rawgeti`, `lua_rawlen`, `lua_rawequal`, `lua_type`, `lua_to*` on values of the
-//! matching type) and writes to keys that are present, so nothing here allocates in Lua,
-//! calls a metamethod or raises a Lua error: no `longjmp` can cross the Rust frames, and
-//! SPEC §15 rule 1 (values are read raw) holds by construction.
+//! In: a value table (a list of tuples) and its fluent's arity; an atom table and the running
+//! domain; for `Retract`, a list and a non-table term. Out: the value's terms, flat, or what
+//! is wrong with it (the same codes the Lua `flatten` helper gave); the atom's fluent and
+//! arguments, or nothing when it is unusual; the list compacted in place. Invariant: only
+//! raw reads (`lua_rawgeti`, `lua_rawlen`, `lua_rawequal`, `lua_next` with the keys it gave,
+//! `lua_type`, `lua_to*` on values of the matching type) and writes to keys that are
+//! present, so nothing here allocates in Lua, calls a metamethod or raises a Lua error: no
+//! `longjmp` can cross the Rust frames, and SPEC §15 rule 1 (values are read raw) holds by
+//! construction.
 //!
 //! Why `unsafe` here and nowhere else, measured (valgrind's instruction counts, stock Lua 5.4,
-//! `benches/profile.sh elevator 400 first`, and benches/README.md "Where the time goes"): an
-//! effect axiom of elevator(F) gets and returns lists of up to F tuples. Through mlua's safe
-//! API every element read costs a `Table::raw_get` (a stack guard, a push, a conversion: a few
-//! hundred instructions), and through a Lua loop every `type`, `rawlen` and `getmetatable`
-//! is a C-function call; the loops here read an element in a few dozen. The module keeps
-//! the unsafe surface to these two loops, each documented at its `unsafe` block.
+//! `benches/profile.sh elevator 400 first`, `benches/instructions.sh`, and benches/README.md
+//! "Where the time goes"): an effect axiom of elevator(F) gets and returns lists of up to F
+//! tuples. Through mlua's safe API every element read costs a `Table::raw_get` (a stack
+//! guard, a push, a conversion: a few hundred instructions), and through a Lua loop every
+//! `type`, `rawlen` and `getmetatable` is a C-function call; the loops here read an element
+//! in a few dozen. elevator(200) takes half the instructions it took with the Lua loops. The
+//! unsafe surface is these loops, each documented at its `unsafe` block.
 
 use std::os::raw::c_int;
 
