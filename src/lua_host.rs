@@ -252,11 +252,11 @@ impl LuaHost {
             self.move_table(lua, world, &sit.table, sit.node, sit.len, node)?;
             return Ok(sit.table);
         }
-        let history = world.tree.borrow().history(node);
+        let depth = world.tree.borrow().depth(node) as usize;
         let table = lua
-            .create_table_with_capacity(history.len(), 0)
+            .create_table_with_capacity(depth, 0)
             .map_err(host_error)?;
-        self.fill(lua, world, &table, 0, 0, &history)?;
+        self.move_table(lua, world, &table, crate::situation::ROOT, 0, node)?;
         Ok(table)
     }
 

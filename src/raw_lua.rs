@@ -77,6 +77,7 @@ unsafe fn number_at(state: *mut ffi::lua_State, index: c_int) -> Option<Term> {
     let n = ffi::lua_tonumber(state, index);
     #[cfg(not(feature = "lua54"))]
     {
+        use crate::term::TWO_POW_63;
         let i = n as i64;
         if (-TWO_POW_63..TWO_POW_63).contains(&n) && (i as f64).to_bits() == n.to_bits() {
             return Some(Term::Int(i));
@@ -84,10 +85,6 @@ unsafe fn number_at(state: *mut ffi::lua_State, index: c_int) -> Option<Term> {
     }
     (!n.is_nan()).then_some(Term::Num(n))
 }
-
-/// 2^63, the first float beyond the i64 range.
-#[cfg(not(feature = "lua54"))]
-const TWO_POW_63: f64 = 9_223_372_036_854_775_808.0;
 
 /// The term at `index`, whose Lua type is `kind`, or `None` when the value there is not a
 /// term (SPEC §3, rule 14: a string, a boolean or a number that is not NaN).

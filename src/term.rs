@@ -28,7 +28,7 @@ pub enum Term {
 }
 
 /// 2^63, the first float beyond the i64 range.
-const TWO_POW_63: f64 = 9_223_372_036_854_775_808.0;
+pub(crate) const TWO_POW_63: f64 = 9_223_372_036_854_775_808.0;
 
 /// A float with an integral value in i64 range, as that integer.
 fn integral(f: f64) -> Option<i64> {
