@@ -6,7 +6,7 @@
 #   bash benches/profile.sh WORKLOAD SIZE [first|all] [REPEAT]
 #
 # In: a workload of benches/workloads/ and the unstripped module that
-# `scripts/build-module.sh lua54` leaves in target/module-build/lua54/release/. Out: the
+# `scripts/build-module.sh lua54` leaves at target/modules/lua54/unstripped-golog.so. Out: the
 # total instructions, per search (REPEAT searches are run, default 1, after one untimed
 # warm-up search), and the top of callgrind_annotate's inclusive listing; the raw profile
 # is left in target/profile/callgrind.WORKLOAD.SIZE.MODE for callgrind_annotate or kcachegrind.
@@ -19,7 +19,7 @@ mode=${3:-first}
 repeat=${4:-1}
 command -v valgrind >/dev/null || { echo "profile.sh: valgrind is not installed (apt-get install valgrind)" >&2; exit 2; }
 
-lib=target/module-build/lua54/release/libgolog.so
+lib=target/modules/lua54/unstripped-golog.so
 [ -f "$lib" ] || bash scripts/build-module.sh lua54 >/dev/null
 out=target/profile
 mkdir -p "$out/cpath"

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds the loadable module golog.so for one stock Lua host and checks that it loads.
 #
-# In: HOST, one of lua51, lua54, luajit. Out: target/modules/HOST/golog.so (stripped), built
-# with `--no-default-features --features HOST,module` in its own target dir
-# (target/module-build/HOST) so the hosts do not rebuild each other's artifacts.
+# In: HOST, one of lua51, lua54, luajit. Out: target/modules/HOST/golog.so (stripped) and
+# target/modules/HOST/unstripped-golog.so (the same, with symbols, for profiling), built
+# with `--no-default-features --features HOST,module` in target/module-build, which the three
+# hosts share: Cargo keeps each feature set's artifacts apart, and the crates that do not
+# depend on the host are built once.
 set -euo pipefail
 
 host="${1:-}"
@@ -15,12 +17,14 @@ case "$host" in
 esac
 
 cd "$(dirname "$0")/.."
-target_dir="target/module-build/$host"
+target_dir="target/module-build"
 cargo build --release --lib --no-default-features --features "$host,module" --target-dir "$target_dir"
 
 out="target/modules/$host"
 mkdir -p "$out"
 cp "$target_dir/release/libgolog.so" "$out/golog.so"
+# The next host's build overwrites libgolog.so: keep this one unstripped for benches/profile.sh.
+cp "$target_dir/release/libgolog.so" "$out/unstripped-golog.so"
 strip "$out/golog.so"
 echo "$out/golog.so: $(stat -c %s "$out/golog.so") bytes, stripped (the measurement issue asks for under 1 MiB, 1048576)"
 

@@ -35,12 +35,14 @@ echo "== cargo test (embedded Lua 5.4)"
 cargo test
 
 echo "== hostile-input suite on an unoptimized build (opt-level 0: the largest stack frames)"
-CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --target-dir target/test-opt0 --test hostile
+# Same target dir as above: the dependencies keep their own opt-level (Cargo.toml's
+# profile.dev.package."*"), so only golog itself is rebuilt.
+CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --test hostile
 
 for host in lua51 luajit; do
   echo "== differential property tests (embedded $host)"
   PROPTEST_CASES="${PROPTEST_CASES:-500}" cargo test --no-default-features \
-    --features "$host,vendored" --target-dir "target/test-$host" --test differential
+    --features "$host,vendored" --test differential
 done
 
 for host in lua51 lua54 luajit; do
