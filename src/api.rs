@@ -32,6 +32,7 @@ local error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatab
   error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable, next
 local rawlen = rawlen or function(t) return #t end
 local retract_simple = raw.retract_simple
+local tables_unchanged = raw.tables_unchanged
 local function wrap1(f)
   return function(...)
     local ok, a = f(...)
@@ -190,11 +191,9 @@ function M.Member(v, list)
 end
 
 local helpers = {}
--- Calls an axiom: true, result or false, message.
-function helpers.invoke(f, ...)
-  local ok, r = pcall(f, ...)
-  if ok then return true, r end
-  return false, tostring(r)
+-- The message of an error an axiom raised (Lua's tostring, as pcall's callers print it).
+function helpers.tostring(e)
+  return tostring(e)
 end
 -- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
 -- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero (kind
@@ -241,19 +240,6 @@ function helpers.unchanged(reads, env)
   end
   return true
 end
--- Appends to `acc` the tuples of `arity` terms given flat (prev, built in chunks).
-function helpers.build(acc, arity, ...)
-  local flat = { ... }
-  local n = rawlen(acc)
-  local count = select("#", ...)
-  for i = 1, count, arity do
-    local t = {}
-    for j = 0, arity - 1 do t[j + 1] = flat[i + j] end
-    n = n + 1
-    acc[n] = t
-  end
-  return acc
-end
 -- How many arguments each of the axioms 1..n can see: its declared parameters, or -1 for
 -- a vararg or C function (or when the debug library cannot tell).
 local getinfo = debug and debug.getinfo
@@ -274,30 +260,65 @@ end
 -- `unchanged` decides, raw). Straight-line code with the keys and lengths inlined runs
 -- several times faster than the loop. nil for lists too long to compile.
 local load_source = loadstring or load
-local function key_source(key, slot)
-  if type(key) == "number" and key == math.floor(key) and key > -2 ^ 52 and key < 2 ^ 52
-      and (not math.type or math.type(key) == "integer") then
-    return string.format("%d", key)
+-- A key or expected value as Lua source: integers and short strings inline (the check reads
+-- them as constants), anything else as R[slot].
+local function literal(value, slot)
+  local kind = type(value)
+  if kind == "number" and value == math.floor(value) and value > -2 ^ 52 and value < 2 ^ 52
+      and (not math.type or math.type(value) == "integer") then
+    return string.format("%d", value)
+  elseif kind == "string" and #value <= 40 then
+    return string.format("%q", value)
+  elseif kind == "boolean" or kind == "nil" then
+    return tostring(value)
   end
   return "R[" .. slot .. "]"
 end
 function helpers.compile_unchanged(reads)
   local n = reads.n
   if n > 60000 then return nil end
+  -- ID: each table that a read expects, to the first slot holding it; `ID[v] ~= slot` is
+  -- then rawequal(v, R[slot]) without a call (indexing by a table key is by identity).
+  local ID = {}
+  local function id_check(value_source, slot)
+    local value = reads[slot]
+    if ID[value] == nil then ID[value] = slot end
+    return "if ID[" .. value_source .. "] ~= " .. ID[value] .. " then return false end\n"
+  end
   local out, m = {}, 0
   local function emit(text) m = m + 1; out[m] = text end
-  emit("local R, rawequal, getmetatable, next, type, same_number = ...\n")
-  emit("return function(env)\nlocal t, v\n")
+  emit("local R, ID, TC, tables_unchanged, rawequal, getmetatable, next, type, same_number = ...\n")
+  emit("return function(env)\nlocal R, ID = R, ID\nlocal t, v\n")
   local first = 2 + 2 * reads[1]
   local i = first
+  -- The tables' metatables and key counts: in one C call where there is one (not on
+  -- LuaJIT, whose JIT compiles getmetatable and next but not a call of a C function).
+  local TC = tables_unchanged and {}
   while i <= n do
-    emit("if getmetatable(R[" .. i .. "]) ~= nil then return 'slow' end\n")
+    if TC then
+      TC[#TC + 1] = reads[i]
+      TC[#TC + 1] = reads[i + 2]
+    else
+      emit("if getmetatable(R[" .. i .. "]) ~= nil then return 'slow' end\n")
+    end
     i = i + 4 + 3 * reads[i + 3]
+  end
+  if TC then
+    emit("v = tables_unchanged(TC) if v == nil then return 'slow' elseif not v then return false end\n")
   end
   local k = 2
   for _ = 1, reads[1] do
-    emit("v = env[R[" .. k .. "]] if not rawequal(v, R[" .. (k + 1) .. "]) or (type(v) == 'number'"
-      .. " and not same_number(v, R[" .. (k + 1) .. "])) then return false end\n")
+    local e, kind = reads[k + 1], type(reads[k + 1])
+    local name = literal(reads[k], k)
+    if kind == "table" then
+      emit(id_check("env[" .. name .. "]", k + 1))
+    elseif kind == "string" or kind == "boolean" or kind == "nil" or kind == "function" then
+      -- ~= calls __eq only between two tables or two userdata: not with these.
+      emit("if env[" .. name .. "] ~= " .. literal(e, k + 1) .. " then return false end\n")
+    else
+      emit("v = env[" .. name .. "] if not rawequal(v, R[" .. (k + 1) .. "]) or (type(v) == 'number'"
+        .. " and not same_number(v, R[" .. (k + 1) .. "])) then return false end\n")
+    end
     k = k + 2
   end
   i = first
@@ -305,22 +326,21 @@ function helpers.compile_unchanged(reads)
     local len, count, gets = reads[i + 1], reads[i + 2], reads[i + 3]
     emit("t = R[" .. i .. "]\n")
     if len then emit("if #t ~= " .. len .. " then return false end\n") end
-    if count then
+    if count and not TC then
       emit("v = 0 for _ in next, t do v = v + 1 end if v ~= " .. count .. " then return false end\n")
     end
     local g = i + 4
     for _ = 1, gets do
-      local key, kind = key_source(reads[g], g), reads[g + 1]
-      local e = "R[" .. (g + 2) .. "]"
+      local key, kind = literal(reads[g], g), reads[g + 1]
       if kind == 1 then
-        emit("if t[" .. key .. "] ~= " .. e .. " then return false end\n")
+        emit("if t[" .. key .. "] ~= " .. literal(reads[g + 2], g + 2) .. " then return false end\n")
       elseif kind == 2 then
-        emit("if not rawequal(t[" .. key .. "], " .. e .. ") then return false end\n")
+        emit(id_check("t[" .. key .. "]", g + 2))
       elseif kind == 4 then
         emit("if type(t[" .. key .. "]) ~= 'table' then return false end\n")
       else
-        emit("v = t[" .. key .. "] if type(v) ~= 'number' or not same_number(v, " .. e
-          .. ") then return false end\n")
+        emit("v = t[" .. key .. "] if type(v) ~= 'number' or not same_number(v, R[" .. (g + 2)
+          .. "]) then return false end\n")
       end
       g = g + 3
     end
@@ -329,61 +349,7 @@ function helpers.compile_unchanged(reads)
   emit("return true\nend\n")
   local chunk = load_source(table.concat(out), "=golog lowering check")
   if not chunk then return nil end
-  return chunk(reads, rawequal, getmetatable, next, type, same_number)
-end
--- Moves a pooled situation table: drops the entries after `keep` (of `len`), then appends
--- one new {name, args} per action given as name, nargs, args...
-function helpers.move_situation(t, keep, len, ...)
-  -- Raw writes: an axiom may have given the table a metatable (SPEC §15 rule 22); without
-  -- one, plain assignment is raw.
-  local plain = getmetatable(t) == nil
-  for i = len, keep + 1, -1 do
-    if plain then t[i] = nil else rawset(t, i, nil) end
-  end
-  local v, n, i, k = { ... }, select("#", ...), 1, keep
-  while i <= n do
-    local nargs = v[i + 1]
-    local args = {}
-    for j = 1, nargs do args[j] = v[i + 1 + j] end
-    k = k + 1
-    if plain then t[k] = { v[i], args } else rawset(t, k, { v[i], args }) end
-    i = i + 2 + nargs
-  end
-end
--- An effect axiom's call in one crossing: builds prev (new tuples of `arity` terms from
--- the flat terms after the action's `nargs` arguments, or the ready table `...`[nargs + 1]
--- when nprev is -1, or the boolean there for arity 0), calls f(args..., prev, s) under
--- pcall. Results: true, the value as returned (Rust checks and reads it: raw_lua.rs);
--- false, message (f raised).
-local unpack = table.unpack or unpack
-function helpers.effect(f, nargs, arity, nprev, s, ...)
-  local v = { ... }
-  local prev
-  if arity == 0 or nprev < 0 then
-    prev = v[nargs + 1]
-  else
-    prev = {}
-    local base = nargs
-    if arity == 1 then
-      for i = 1, nprev do prev[i] = { v[base + i] } end
-    elseif arity == 2 then
-      for i = 1, nprev do
-        local j = base + 2 * i
-        prev[i] = { v[j - 1], v[j] }
-      end
-    else
-      for i = 1, nprev do
-        local t, j = {}, base + (i - 1) * arity
-        for m = 1, arity do t[m] = v[j + m] end
-        prev[i] = t
-      end
-    end
-  end
-  v[nargs + 1] = prev
-  v[nargs + 2] = s
-  local ok, r = pcall(f, unpack(v, 1, nargs + 2))
-  if not ok then return false, tostring(r) end
-  return true, r
+  return chunk(reads, ID, TC, tables_unchanged, rawequal, getmetatable, next, type, same_number)
 end
 return M, helpers
 "##;
@@ -855,6 +821,10 @@ pub fn register(lua: &Lua) -> mlua::Result<Table> {
     // it cannot compile); benches/README.md, "Where the time goes".
     if !cfg!(feature = "luajit") {
         raw.raw_set("retract_simple", crate::raw_lua::retract_function(lua)?)?;
+        raw.raw_set(
+            "tables_unchanged",
+            crate::raw_lua::tables_unchanged_function(lua)?,
+        )?;
     }
     let (module, helpers): (Table, Table) = lua.load(WRAPPERS).set_name("=golog").call(raw)?;
     lua.set_named_registry_value("golog.helpers", helpers)?;

@@ -168,6 +168,10 @@ fn dedup(tuples: Vec<Tuple>) -> Vec<Tuple> {
 pub struct FluentStore {
     cursors: Vec<RefCell<Cursor>>,
     edits: RefCell<AHashMap<(NodeId, FluentId), Rc<Edit>>>,
+    /// Per fluent, the node of the last edit computed, when the host kept a copy of the
+    /// value there (`Host::effect`). Every edit computed replaces it, so when it is an
+    /// ancestor of (or is) a node, no edit of the fluent lies between: the value is the same.
+    kept: Vec<Cell<Option<NodeId>>>,
 }
 
 fn busy() -> Error {
@@ -181,6 +185,7 @@ impl FluentStore {
                 .map(|_| RefCell::new(Cursor::new()))
                 .collect(),
             edits: RefCell::new(AHashMap::default()),
+            kept: (0..n_fluents).map(|_| Cell::new(None)).collect(),
         }
     }
 
@@ -256,7 +261,12 @@ impl FluentStore {
                     cell.try_borrow_mut().map_err(|_| busy())?.node = Some(node);
                     continue;
                 };
-                let parent = world.tree.try_borrow().map_err(|_| busy())?.parent(node);
+                let (parent, prev_kept) = {
+                    let tree = world.tree.try_borrow().map_err(|_| busy())?;
+                    let parent = tree.parent(node);
+                    let kept = self.kept[fluent as usize].take();
+                    (parent, kept.is_some_and(|k| tree.is_ancestor(k, parent)))
+                };
                 let prev: Vec<Tuple> = {
                     let cursor = cell.try_borrow().map_err(|_| busy())?;
                     cursor.iter().map(|(_, t)| t.clone()).collect()
@@ -277,8 +287,10 @@ impl FluentStore {
                     let (tuple, _) = cursor.index.get_key_value(terms)?;
                     identical(tuple, terms).then(|| tuple.clone())
                 };
-                let new =
-                    host.effect(world, fluent, action, axiom, &args, &prev, parent, &reuse)?;
+                let (new, kept) = host.effect(
+                    world, fluent, action, axiom, &args, &prev, prev_kept, parent, &reuse,
+                )?;
+                let returned = new.len();
                 if self.cursor_node(fluent)? != Some(parent) {
                     // The axiom's own queries moved the cursor: bring it back (no axiom runs,
                     // every value on the way is known).
@@ -288,6 +300,9 @@ impl FluentStore {
                 let edit = Rc::new(cursor.diff(new));
                 cursor.redo(&edit);
                 cursor.node = Some(node);
+                // The host's copy is the value only if no duplicate was dropped from it.
+                let kept = kept && cursor.index.len() == returned;
+                self.kept[fluent as usize].set(kept.then_some(node));
                 self.edits
                     .try_borrow_mut()
                     .map_err(|_| busy())?

@@ -12,7 +12,7 @@
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
-use mlua::{Function, Lua, MultiValue, Table, Value, WeakLua};
+use mlua::{Function, Lua, Table, Value, WeakLua};
 
 use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
@@ -49,10 +49,7 @@ pub struct Shared {
 
 /// The Lua helpers through which axioms are called (api.rs's helper chunk), fetched once.
 pub struct Helpers {
-    pub invoke: Function,
-    pub build: Function,
-    pub effect: Function,
-    pub move_situation: Function,
+    pub tostring: Function,
     pub unchanged: Function,
     pub compile_unchanged: Function,
 }
@@ -68,10 +65,7 @@ impl Shared {
             .map_err(host_error)?;
         let get = |name: &str| -> Result<Function> { table.raw_get(name).map_err(host_error) };
         let helpers = Rc::new(Helpers {
-            invoke: get("invoke")?,
-            build: get("build")?,
-            effect: get("effect")?,
-            move_situation: get("move_situation")?,
+            tostring: get("tostring")?,
             unchanged: get("unchanged")?,
             compile_unchanged: get("compile_unchanged")?,
         });
@@ -120,9 +114,7 @@ struct SitTable {
 pub struct LuaHost {
     lua: WeakLua,
     axioms: Table,
-    invoke: Function,
-    build: Function,
-    effect_helper: Function,
+    tostring: Function,
     env: Table,
     /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
     /// axioms, and its situation tables are recognized. A helper's host (`holds`,
@@ -134,7 +126,18 @@ pub struct LuaHost {
     axiom_fns: RefCell<Vec<Option<Value>>>,
     /// The Lua strings made so far for interned strings, by `StrId`.
     strings: RefCell<Vec<Option<mlua::LuaString>>>,
-    move_situation: Function,
+    /// By fluent (the first [`MAX_KEPT`]): the value an effect axiom returned, when it is
+    /// still the `prev` list it was given, with only that list's tuples (`raw_lua::Ours`).
+    /// The fluent store hands it back as the next `prev` of that fluent when nothing came
+    /// between (`Host::effect`'s `prev_kept`), so a long chain of effects on a large value
+    /// (elevator(F)'s turnoffs) does not build each `prev` anew.
+    kept: RefCell<Vec<Option<KeptValue>>>,
+}
+
+/// A fluent value the host holds as the Lua list an effect axiom returned.
+struct KeptValue {
+    list: Table,
+    ours: raw_lua::Ours,
 }
 
 /// Releases a pinned situation table and the axiom mark when a call ends.
@@ -170,16 +173,14 @@ impl LuaHost {
         Ok(LuaHost {
             lua: lua.weak(),
             axioms,
-            invoke: helpers.invoke.clone(),
-            build: helpers.build.clone(),
-            effect_helper: helpers.effect.clone(),
+            tostring: helpers.tostring.clone(),
             env,
             search,
             shared,
             sits: RefCell::new(Vec::new()),
             axiom_fns: RefCell::new(Vec::new()),
             strings: RefCell::new(Vec::new()),
-            move_situation: helpers.move_situation.clone(),
+            kept: RefCell::new(Vec::new()),
         })
     }
 
@@ -284,7 +285,7 @@ impl LuaHost {
     }
 
     /// Drops the entries of a situation table after `keep` (of `len`) and appends a new
-    /// `{name, args}` for each node of `path`, through the `move_situation` helper.
+    /// `{name, args}` for each node of `path` (`raw_lua::move_situation`).
     fn fill(
         &self,
         lua: &Lua,
@@ -294,39 +295,17 @@ impl LuaHost {
         len: usize,
         path: &[NodeId],
     ) -> Result<()> {
-        // table, keep, len, then per action: name, nargs, args...; in chunks of a bounded
-        // number of values (the hosts' stack limits), each appending after the last.
-        const CHUNK_VALUES: usize = 1000;
-        let mut values = Vec::with_capacity(3 + path.len().min(CHUNK_VALUES / 2) * 4);
-        let header = |values: &mut Vec<Value>, keep: usize, len: usize| {
-            values.push(Value::Table(table.clone()));
-            values.push(Value::Integer(keep as i64));
-            values.push(Value::Integer(len as i64));
+        let actions: Vec<_> = {
+            let tree = world.tree.borrow();
+            path.iter()
+                .map(|n| {
+                    let (action, args) = tree.action(*n);
+                    (world.domain.actions[action as usize].name, args.clone())
+                })
+                .collect()
         };
-        header(&mut values, keep, len);
-        for (k, n) in path.iter().enumerate() {
-            let (action, args) = {
-                let tree = world.tree.borrow();
-                let (action, args) = tree.action(*n);
-                (action, args.clone())
-            };
-            let name = world.domain.actions[action as usize].name;
-            values.push(self.value_of(lua, world, Term::Str(name))?);
-            values.push(Value::Integer(args.len() as i64));
-            for term in args.iter() {
-                values.push(self.value_of(lua, world, *term)?);
-            }
-            if values.len() >= CHUNK_VALUES && k + 1 < path.len() {
-                self.move_situation
-                    .call::<()>(MultiValue::from_vec(std::mem::take(&mut values)))
-                    .map_err(host_error)?;
-                let appended = keep + k + 1;
-                header(&mut values, appended, appended);
-            }
-        }
-        self.move_situation
-            .call::<()>(MultiValue::from_vec(values))
-            .map_err(host_error)
+        let interner = world.interner.borrow();
+        raw_lua::move_situation(lua, table, keep, len, &actions, &interner).map_err(host_error)
     }
 
     /// A pooled situation table moved to `node` and pinned; its index in the pool.
@@ -411,70 +390,44 @@ impl LuaHost {
         Ok((CallGuard { host: self, sit }, table))
     }
 
-    /// Calls axiom `axiom` with `args` through the pcall helper; the situation (if any) is
-    /// pinned for the call. Errors come back prefixed with `origin`.
+    /// Calls axiom `axiom` with the terms `args`, then `prev` (if any), then the situation
+    /// of `node` (if any, pinned for the call), under `lua_pcall` (`raw_lua::call_axiom`).
+    /// Errors come back prefixed with `origin`.
     fn call(
         &self,
         world: &World,
         axiom: AxiomId,
-        args: Vec<Value>,
+        args: &[Term],
+        prev: Option<Value>,
         node: Option<NodeId>,
         origin: impl Fn() -> String,
     ) -> Result<Value> {
         let lua = self.lua()?;
-        let function = self.axiom_function(axiom)?;
+        let mut values = Vec::with_capacity(args.len() + 3);
+        values.push(self.axiom_function(axiom)?);
+        for term in args {
+            values.push(self.value_of(&lua, world, *term)?);
+        }
+        values.extend(prev);
         let (guard, sit) = self.begin_call(&lua, world, node)?;
-        let mut values = Vec::with_capacity(args.len() + 2);
-        values.push(function);
-        values.extend(args);
         if node.is_some() {
             values.push(sit);
         }
-        let result = self
-            .invoke
-            .call::<(bool, Value)>(MultiValue::from_vec(values));
+        let result = raw_lua::call_axiom(&lua, values);
         drop(guard);
-        match result {
-            Ok((true, value)) => Ok(value),
-            Ok((false, message)) => Err(Error::Axiom {
-                origin: origin(),
-                message: message_text(&message),
-            }),
-            Err(e) => Err(Error::Axiom {
-                origin: origin(),
-                message: e.to_string(),
-            }),
-        }
-    }
-
-    /// A new list of new tuple tables (an effect axiom's `prev`), built by the Lua helper
-    /// from chunks of flat terms: few crossings, and few live handles at a time.
-    fn build_list(
-        &self,
-        lua: &Lua,
-        world: &World,
-        arity: usize,
-        tuples: &[Tuple],
-    ) -> Result<Table> {
-        const CHUNK_TERMS: usize = 240;
-        let list = lua
-            .create_table_with_capacity(tuples.len(), 0)
-            .map_err(host_error)?;
-        let per_chunk = (CHUNK_TERMS / arity).max(1);
-        for chunk in tuples.chunks(per_chunk) {
-            let mut values = Vec::with_capacity(chunk.len() * arity + 2);
-            values.push(Value::Table(list.clone()));
-            values.push(Value::Integer(arity as i64));
-            for tuple in chunk {
-                for term in tuple.iter() {
-                    values.push(self.value_of(lua, world, *term)?);
-                }
-            }
-            self.build
-                .call::<()>(MultiValue::from_vec(values))
-                .map_err(host_error)?;
-        }
-        Ok(list)
+        let message = match result {
+            Ok(Ok(value)) => return Ok(value),
+            // Lua's pcall and tostring: the message of a non-string error value.
+            Ok(Err(error)) => match self.tostring.call::<mlua::LuaString>(error) {
+                Ok(text) => text.to_string_lossy(),
+                Err(e) => e.to_string(),
+            },
+            Err(e) => e.to_string(),
+        };
+        Err(Error::Axiom {
+            origin: origin(),
+            message,
+        })
     }
 
     fn show_args(world: &World, args: &[Term]) -> String {
@@ -483,10 +436,6 @@ impl LuaHost {
             .map(|t| interner.show(*t))
             .collect::<Vec<_>>()
             .join(",")
-    }
-
-    fn arg_values(&self, lua: &Lua, world: &World, args: &[Term]) -> Result<Vec<Value>> {
-        args.iter().map(|t| self.value_of(lua, world, *t)).collect()
     }
 
     fn name(world: &World, id: crate::term::StrId) -> String {
@@ -502,9 +451,7 @@ impl Host for LuaHost {
         args: &[Term],
         node: NodeId,
     ) -> Result<bool> {
-        let lua = self.lua()?;
         let decl = &world.domain.actions[action as usize];
-        let values = self.arg_values(&lua, world, args)?;
         let origin = || {
             format!(
                 "{}.Poss({})",
@@ -515,7 +462,7 @@ impl Host for LuaHost {
         // A Poss declared without a parameter for s cannot see it: no table is moved.
         let sees_s = world.domain.sees(decl.poss, args.len() + 1);
         let node = sees_s.then_some(node);
-        let result = self.call(world, decl.poss, values, node, origin)?;
+        let result = self.call(world, decl.poss, args, None, node, origin)?;
         Ok(!matches!(result, Value::Nil | Value::Boolean(false)))
     }
 
@@ -526,7 +473,7 @@ impl Host for LuaHost {
             Initially::Value(value) => value.clone(),
             Initially::Function(axiom) => {
                 let origin = || format!("{name}.initially()");
-                let value = self.call(world, *axiom, Vec::new(), None, origin)?;
+                let value = self.call(world, *axiom, &[], None, None, origin)?;
                 let where_ = format!("fluent {name}: value");
                 let lua = self.lua()?;
                 read_value(&lua, &value, decl.arity, &where_, &world.interner, &|_| {
@@ -544,9 +491,10 @@ impl Host for LuaHost {
         axiom: AxiomId,
         args: &[Term],
         prev: &[Tuple],
+        prev_kept: bool,
         node: NodeId,
         reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-    ) -> Result<Vec<Tuple>> {
+    ) -> Result<(Vec<Tuple>, bool)> {
         let lua = self.lua()?;
         let decl = &world.domain.fluents[fluent as usize];
         let arity = decl.arity;
@@ -558,51 +506,36 @@ impl Host for LuaHost {
                 Self::show_args(world, args)
             )
         };
-        // An axiom declared without parameters for prev or s cannot see them: an empty prev
-        // is passed and no situation table moved.
-        let prev: &[Tuple] = if world.domain.sees(axiom, args.len() + 1) {
-            prev
-        } else {
-            &[]
-        };
+        // The kept value goes to this call or nowhere: it is stale unless it is prev.
+        let kept = self
+            .kept
+            .borrow_mut()
+            .get_mut(fluent as usize)
+            .and_then(Option::take)
+            .filter(|_| prev_kept);
+        // An axiom declared without parameters for prev or s cannot see them: nil is passed
+        // for prev and no situation table moved.
+        let sees_prev = world.domain.sees(axiom, args.len() + 1);
         let sees_s = world.domain.sees(axiom, args.len() + 2);
-        // f, nargs, arity, nprev, s, args..., prev (flat terms, a table, or a boolean).
-        let flat_prev = arity > 0 && prev.len() * arity <= FLAT_PREV_LIMIT;
-        let mut values =
-            Vec::with_capacity(5 + args.len() + if flat_prev { prev.len() * arity } else { 1 });
-        values.push(self.axiom_function(axiom)?);
-        values.push(Value::Integer(args.len() as i64));
-        values.push(Value::Integer(arity as i64));
-        values.push(Value::Integer(if flat_prev {
-            prev.len() as i64
+        let (prev_value, ours) = if arity == 0 {
+            (Value::Boolean(!prev.is_empty()), None)
+        } else if !sees_prev {
+            (Value::Nil, None)
+        } else if let Some(KeptValue { list, ours }) = kept {
+            (Value::Table(list), Some(ours))
         } else {
-            -1
-        }));
-        values.push(Value::Nil);
-        for term in args {
-            values.push(self.value_of(&lua, world, *term)?);
-        }
-        if arity == 0 {
-            values.push(Value::Boolean(!prev.is_empty()));
-        } else if flat_prev {
-            for tuple in prev {
-                for term in tuple.iter() {
-                    values.push(self.value_of(&lua, world, *term)?);
-                }
-            }
-        } else {
-            values.push(Value::Table(self.build_list(&lua, world, arity, prev)?));
-        }
-        let (guard, sit) = self.begin_call(&lua, world, sees_s.then_some(node))?;
-        values[4] = sit;
-        let result = self
-            .effect_helper
-            .call::<MultiValue>(MultiValue::from_vec(values));
-        drop(guard);
-        let result = result.map_err(|e| Error::Axiom {
-            origin: origin(),
-            message: e.to_string(),
-        })?;
+            let (list, ours) = raw_lua::new_list(&lua, prev, arity, &world.interner.borrow())
+                .map_err(host_error)?;
+            (Value::Table(list), Some(ours))
+        };
+        let value = self.call(
+            world,
+            axiom,
+            args,
+            Some(prev_value),
+            sees_s.then_some(node),
+            origin,
+        )?;
         let where_ = || {
             format!(
                 "fluent {}: value returned by {}",
@@ -610,35 +543,44 @@ impl Host for LuaHost {
                 origin()
             )
         };
-        let mut results = result.into_iter();
-        let status = results.next().unwrap_or(Value::Nil);
-        let second = results.next().unwrap_or(Value::Nil);
-        match status {
-            Value::Boolean(true) => {
-                read_value(&lua, &second, arity, &where_(), &world.interner, reuse)
+        let (tuples, still_ours) = read_table_value(
+            &lua,
+            &value,
+            arity,
+            &where_,
+            &world.interner,
+            reuse,
+            ours.as_ref(),
+        )?;
+        let keep = match (still_ours, &value) {
+            (Some(tuples), Value::Table(list)) if (fluent as usize) < MAX_KEPT => {
+                let ours = raw_lua::Ours {
+                    list: list.to_pointer() as usize,
+                    tuples,
+                };
+                let mut kept = self.kept.borrow_mut();
+                if kept.len() <= fluent as usize {
+                    kept.resize_with(fluent as usize + 1, || None);
+                }
+                kept[fluent as usize] = Some(KeptValue {
+                    list: list.clone(),
+                    ours,
+                });
+                true
             }
-            _ => Err(Error::Axiom {
-                origin: origin(),
-                message: message_text(&second),
-            }),
-        }
+            _ => false,
+        };
+        Ok((tuples, keep))
     }
 }
+
+/// How many fluents' values one host keeps as Lua lists (`LuaHost::kept`), within the
+/// references Lua 5.1 and LuaJIT allow (with [`MAX_CACHED`] strings and axiom functions).
+const MAX_KEPT: usize = 256;
 
 /// How many strings and axiom functions one host keeps references to (the first ids): Lua
 /// 5.1 and LuaJIT cap the references a C function may hold at about 8000.
 const MAX_CACHED: usize = 1024;
-
-/// The most terms of `prev` passed to the effect helper as values (within every host's
-/// stack limits); a larger `prev` is built as a table first.
-const FLAT_PREV_LIMIT: usize = 2000;
-
-fn message_text(message: &Value) -> String {
-    match message {
-        Value::String(s) => s.to_string_lossy(),
-        other => format!("{other:?}"),
-    }
-}
 
 /// The message for a value [`raw_lua::flatten`] rejected (`code` says what is wrong).
 fn value_error(where_: &str, code: &str, i: i64, j: i64, got: &str, arity: usize) -> Error {
@@ -669,29 +611,69 @@ pub fn read_value(
     interner: &RefCell<Interner>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
 ) -> Result<Vec<Tuple>> {
+    let (tuples, _) = read_table_value(
+        lua,
+        value,
+        arity,
+        &|| where_.to_string(),
+        interner,
+        reuse,
+        None,
+    )?;
+    Ok(tuples)
+}
+
+/// [`read_value`], naming the value only when it is wrong, and with `ours` (the `prev` an
+/// effect axiom was given) also whether the value is still ours: its tuples' addresses.
+fn read_table_value(
+    lua: &Lua,
+    value: &Value,
+    arity: usize,
+    where_: &dyn Fn() -> String,
+    interner: &RefCell<Interner>,
+    reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+    ours: Option<&raw_lua::Ours>,
+) -> Result<(Vec<Tuple>, Option<Vec<usize>>)> {
     if arity == 0 {
         return match value {
-            Value::Nil | Value::Boolean(false) => Ok(Vec::new()),
-            Value::Boolean(true) => Ok(vec![Rc::from([])]),
+            Value::Nil | Value::Boolean(false) => Ok((Vec::new(), None)),
+            Value::Boolean(true) => Ok((vec![Rc::from([])], None)),
             other => Err(Error::Value(format!(
-                "{where_}: value must be true, false or nil, got {}",
+                "{}: value must be true, false or nil, got {}",
+                where_(),
                 describe(other)
             ))),
         };
     }
     let table = match value {
-        Value::Nil | Value::Boolean(false) => return Ok(Vec::new()),
+        Value::Nil | Value::Boolean(false) => return Ok((Vec::new(), None)),
         Value::Table(table) => table,
-        other => return Err(value_error(where_, "value", 0, 0, describe(other), arity)),
+        other => {
+            return Err(value_error(
+                &where_(),
+                "value",
+                0,
+                0,
+                describe(other),
+                arity,
+            ))
+        }
     };
     let flat = {
         let mut interner = interner
             .try_borrow_mut()
             .map_err(|_| Error::Host("interner busy".into()))?;
-        raw_lua::flatten(lua, table, arity, &mut interner).map_err(host_error)?
+        raw_lua::flatten(lua, table, arity, &mut interner, ours).map_err(host_error)?
     };
     match flat {
-        Ok(terms) => Ok(tuples_of(&terms, arity, reuse)),
-        Err(bad) => Err(value_error(where_, bad.code, bad.i, bad.j, bad.got, arity)),
+        Ok(flat) => Ok((tuples_of(&flat.terms, arity, reuse), flat.ours)),
+        Err(bad) => Err(value_error(
+            &where_(),
+            bad.code,
+            bad.i,
+            bad.j,
+            bad.got,
+            arity,
+        )),
     }
 }

@@ -1,16 +1,20 @@
-//! The hot loops that read Lua tables through Lua's C API instead of mlua's handles:
-//! checking and reading a fluent value an axiom returned, reading `has_fval`'s atom inside
-//! an axiom, and `Retract`'s pass over a list.
+//! The hot loops over Lua tables, through Lua's C API instead of mlua's handles: building
+//! an effect axiom's `prev`, checking and reading a fluent value an axiom returned (and
+//! whether it is still that `prev`), reading `has_fval`'s atom inside an axiom, and
+//! `Retract`'s pass over a list.
 //!
-//! In: a value table (a list of tuples) and its fluent's arity; an atom table and the running
-//! domain; for `Retract`, a list and a non-table term. Out: the value's terms, flat, or what
-//! is wrong with it (the same codes the Lua `flatten` helper gave); the atom's fluent and
-//! arguments, or nothing when it is unusual; the list compacted in place. Invariant: only
-//! raw reads (`lua_rawgeti`, `lua_rawlen`, `lua_rawequal`, `lua_next` with the keys it gave,
-//! `lua_type`, `lua_to*` on values of the matching type) and writes to keys that are
-//! present, so nothing here allocates in Lua, calls a metamethod or raises a Lua error: no
-//! `longjmp` can cross the Rust frames, and SPEC §15 rule 1 (values are read raw) holds by
-//! construction.
+//! In: tuples to build a list of; a value table (a list of tuples) and its fluent's arity,
+//! with the `prev` it may still be; an atom table and the running domain; for `Retract`, a
+//! list and a non-table term. Out: the new list; the value's terms, flat, or what is wrong
+//! with it (the same codes the Lua `flatten` helper gave), and whether it is still ours; the
+//! atom's fluent and arguments, or nothing when it is unusual; the list compacted in place.
+//! Invariant: the loops that read make only raw reads (`lua_rawgeti`, `lua_rawlen`,
+//! `lua_rawequal`, `lua_next` with the keys it gave, `lua_getmetatable`, `lua_topointer`,
+//! `lua_type`, `lua_to*` on values of the matching type) and writes to keys that are present,
+//! so they allocate nothing in Lua, call no metamethod and raise no Lua error: no `longjmp`
+//! can cross the Rust frames, and SPEC §15 rule 1 (values are read raw) holds by
+//! construction. The one loop that allocates (`new_list`) runs in protected mode, in a
+//! closure that owns nothing a `longjmp` could skip the destructor of.
 //!
 //! Why `unsafe` here and nowhere else, measured (valgrind's instruction counts, stock Lua 5.4,
 //! `benches/profile.sh elevator 400 first`, `benches/instructions.sh`, and benches/README.md
@@ -22,11 +26,12 @@
 //! unsafe surface is these loops, each documented at its `unsafe` block.
 
 use std::os::raw::c_int;
+use std::rc::Rc;
 
-use mlua::{ffi, Lua, Table};
+use mlua::{ffi, Lua, Table, Value};
 
 use crate::domain::{Domain, Named};
-use crate::term::{Interner, Term};
+use crate::term::{Interner, StrId, Term, Tuple};
 
 /// What is wrong with a value: `code` as the Lua `flatten` helper gave it (`"tuple"`: the
 /// i-th element is not a table, `"length"`: it has `j` elements, `"term"`: its j-th element
@@ -114,48 +119,95 @@ unsafe fn term_at(
 
 /// The terms of a fluent value of `arity >= 1` given as a table (SPEC §15 rule 21: a list
 /// of tuples, each a list of exactly `arity` terms), flat and in order, read raw.
+///
+/// With `ours` (the `prev` an effect axiom was given, see [`Ours`]), also whether the value
+/// is that very list still holding only tuple tables of it: then the addresses of its tuples,
+/// in order, else `None`.
 pub fn flatten(
     lua: &Lua,
     value: &Table,
     arity: usize,
     interner: &mut Interner,
-) -> mlua::Result<Result<Vec<Term>, BadValue>> {
+    ours: Option<&Ours>,
+) -> mlua::Result<Result<Flat, BadValue>> {
     lua.exec_raw_lua(|raw| {
         let state = raw.state();
         // SAFETY: the table is pushed on the current thread's stack, after making room for
-        // it and the two values the loop pushes above it (lua_checkstack fails without
+        // it and the four values the loop pushes above it (lua_checkstack fails without
         // raising), and the stack is restored before returning. The calls in
         // `flatten_at` cannot raise (see there), so no Lua error unwinds through here.
         unsafe {
             let top = ffi::lua_gettop(state);
-            if ffi::lua_checkstack(state, 4) == 0 {
+            if ffi::lua_checkstack(state, 6) == 0 {
                 return Err(mlua::Error::StackError);
             }
             raw.push(value)?;
-            let result = flatten_at(state, top + 1, arity, interner);
+            let ours = ours.filter(|o| o.list == value.to_pointer() as usize);
+            let result = flatten_at(state, top + 1, arity, interner, ours);
             ffi::lua_settop(state, top);
             Ok(result)
         }
     })
 }
 
-/// [`flatten`] of the table at stack index `table`.
+/// A value read by [`flatten`]: its terms, flat, and (when it passed the check) the addresses
+/// of the tuple tables of a value that is still ours.
+pub struct Flat {
+    pub terms: Vec<Term>,
+    pub ours: Option<Vec<usize>>,
+}
+
+/// The `prev` list an effect axiom was given, by address: the list and its tuple tables in
+/// order. After the call, a returned value is still ours when it is that list, holds only
+/// those tuple tables, in their order (some may be gone), and neither the list nor a tuple has
+/// a metatable or a key besides its elements. Nothing else can hold such a value (SPEC §12:
+/// axioms have no side effect other than modifying their `prev`), so it may be the `prev` of
+/// a later call (`LuaHost::effect`). An address compares equal only while its table is
+/// alive, or to a table the call itself made, which is as fresh.
+pub struct Ours {
+    pub list: usize,
+    pub tuples: Vec<usize>,
+}
+
+/// Whether the table at `index` has a metatable (raw; nothing is left on the stack).
 ///
 /// # Safety
-/// `state` is a valid Lua state with a table at `table`, the top of its stack, and two free
-/// stack slots. Only raw reads and type queries are made, and `lua_tolstring` only on
-/// strings, none of which can raise an error; the pointer `lua_tolstring` gives is used
-/// while its string is on the stack. Indices stay within the lengths `lua_rawlen` gave,
-/// which fit `lua_Integer` (and `c_int` on Lua 5.1, whose tables cannot be longer).
+/// `state` is a valid Lua state with a table at `index` and one free stack slot.
+unsafe fn has_metatable(state: *mut ffi::lua_State, index: c_int) -> bool {
+    if ffi::lua_getmetatable(state, index) == 0 {
+        return false;
+    }
+    ffi::lua_settop(state, -2);
+    true
+}
+
+/// [`flatten`] of the table at stack index `table` (`ours`: given only when it is that list).
+///
+/// # Safety
+/// `state` is a valid Lua state with a table at `table`, the top of its stack, and four free
+/// stack slots. Only raw reads, type queries, `lua_getmetatable`, `lua_topointer` and
+/// `lua_next` (through [`read_ours`]) are made, and `lua_tolstring` only on strings, none of
+/// which can raise an error; the pointer `lua_tolstring` gives is used while its string is on
+/// the stack. Indices stay within the lengths `lua_rawlen` gave, which fit `lua_Integer` (and
+/// `c_int` on Lua 5.1, whose tables cannot be longer).
 unsafe fn flatten_at(
     state: *mut ffi::lua_State,
     table: c_int,
     arity: usize,
     interner: &mut Interner,
-) -> Result<Vec<Term>, BadValue> {
+    ours: Option<&Ours>,
+) -> Result<Flat, BadValue> {
     let n = ffi::lua_rawlen(state, table);
     let mut terms = Vec::with_capacity(n.saturating_mul(arity));
-    for i in 1..=n {
+    // The elements that are still ours come first; the rest is read plainly, with the checks
+    // that name what is wrong.
+    let (read, addresses) = match ours {
+        Some(ours) if !has_metatable(state, table) => {
+            read_ours(state, table, arity, n, ours, interner, &mut terms)
+        }
+        _ => (0, None),
+    };
+    for i in read + 1..=n {
         let bad = |code, j, got| BadValue {
             code,
             i: i as i64,
@@ -179,7 +231,239 @@ unsafe fn flatten_at(
         }
         ffi::lua_settop(state, -2);
     }
-    Ok(terms)
+    Ok(Flat {
+        terms,
+        ours: addresses,
+    })
+}
+
+/// The integer key at `index`, when it is one from 1 up (a float key is one on Lua 5.1 and
+/// LuaJIT, whose numbers are floats).
+///
+/// # Safety
+/// `state` is a valid Lua state and `index` a valid stack index in it.
+unsafe fn positive_key(state: *mut ffi::lua_State, index: c_int) -> Option<usize> {
+    if ffi::lua_type(state, index) != ffi::LUA_TNUMBER {
+        return None;
+    }
+    match number_at(state, index) {
+        Some(Term::Int(i)) if i >= 1 => usize::try_from(i).ok(),
+        _ => None,
+    }
+}
+
+/// Reads, with `lua_next`, the leading elements of a list (at `table`, of raw length `n`, with
+/// no metatable) that are still [`Ours`]: tables of `ours.tuples`, in their order, with no
+/// metatable and no key besides their `arity` terms. Walking every key also proves that
+/// neither the list nor a tuple has another. Appends their terms to `terms`; returns how many
+/// elements were read, and their addresses when that is all `n` and the list has no other key
+/// (the value is still ours). Stops before the first element that is not, which the caller
+/// reads plainly.
+///
+/// # Safety
+/// As [`flatten_at`]: the list is at `table`, the top of the stack, with four free slots above.
+/// `lua_next` is given only keys it gave, over tables that are not modified.
+unsafe fn read_ours(
+    state: *mut ffi::lua_State,
+    table: c_int,
+    arity: usize,
+    n: usize,
+    ours: &Ours,
+    interner: &mut Interner,
+    terms: &mut Vec<Term>,
+) -> (usize, Option<Vec<usize>>) {
+    let base = ffi::lua_gettop(state);
+    let (key, tuple) = (base + 1, base + 2);
+    let mut addresses = Vec::with_capacity(n);
+    let mut next = 0; // where the next tuple may be found in ours.tuples
+    let mut read = 0;
+    let mut walked_all = true;
+    ffi::lua_pushnil(state);
+    while ffi::lua_next(state, table) != 0 {
+        let found = (positive_key(state, key) == Some(read + 1)
+            && ffi::lua_type(state, tuple) == ffi::LUA_TTABLE)
+            .then(|| {
+                let address = ffi::lua_topointer(state, tuple) as usize;
+                let k = ours
+                    .tuples
+                    .get(next..)?
+                    .iter()
+                    .position(|&a| a == address)?;
+                Some((address, k))
+            })
+            .flatten();
+        let Some((address, k)) = found else {
+            walked_all = false;
+            break;
+        };
+        if has_metatable(state, tuple) || !read_tuple(state, tuple, arity, interner, terms) {
+            walked_all = false;
+            break;
+        }
+        next += k + 1;
+        addresses.push(address);
+        read += 1;
+        ffi::lua_settop(state, key); // keeps the key
+    }
+    ffi::lua_settop(state, base);
+    (read, (walked_all && read == n).then_some(addresses))
+}
+
+/// Appends the terms of the tuple at `tuple` when its keys are exactly `1..=arity` and its
+/// values terms (read with `lua_next`, placed by key); otherwise appends nothing.
+///
+/// # Safety
+/// As [`read_ours`], with the tuple at `tuple`, the top of the stack, and two free slots.
+unsafe fn read_tuple(
+    state: *mut ffi::lua_State,
+    tuple: c_int,
+    arity: usize,
+    interner: &mut Interner,
+    terms: &mut Vec<Term>,
+) -> bool {
+    let start = terms.len();
+    terms.resize(start + arity, Term::Bool(false));
+    let mut count = 0;
+    ffi::lua_pushnil(state);
+    while ffi::lua_next(state, tuple) != 0 {
+        let term = match positive_key(state, -2) {
+            Some(j) if j <= arity => {
+                term_at(state, -1, ffi::lua_type(state, -1), interner).map(|t| (j, t))
+            }
+            _ => None,
+        };
+        ffi::lua_settop(state, -2); // keeps the key
+        let Some((j, term)) = term else {
+            ffi::lua_settop(state, tuple);
+            terms.truncate(start);
+            return false;
+        };
+        terms[start + j - 1] = term;
+        count += 1;
+    }
+    if count != arity {
+        terms.truncate(start);
+        return false;
+    }
+    true
+}
+
+/// Pushes a term as the Lua value it was given as (rule 14): mlua's own pushes for each kind.
+///
+/// # Safety
+/// `state` is a valid Lua state with a free stack slot, in protected mode (pushing a string
+/// may allocate, and raise on running out of memory).
+unsafe fn push_term(state: *mut ffi::lua_State, term: Term, interner: &Interner) {
+    match term {
+        Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
+        Term::Int(i) => ffi::lua_pushinteger(state, i),
+        Term::Num(x) => ffi::lua_pushnumber(state, x),
+        Term::Str(id) => {
+            let bytes = interner.bytes(id);
+            ffi::lua_pushlstring(state, bytes.as_ptr().cast(), bytes.len());
+        }
+    }
+}
+
+/// A new list of new tuple tables holding `tuples` (SPEC §15 rule 21: an effect axiom's
+/// `prev`), built raw, with the addresses [`flatten`] checks a returned value against.
+pub fn new_list(
+    lua: &Lua,
+    tuples: &[Tuple],
+    arity: usize,
+    interner: &Interner,
+) -> mlua::Result<(Table, Ours)> {
+    let mut addresses = Vec::with_capacity(tuples.len());
+    let size = |n: usize| c_int::try_from(n).unwrap_or(c_int::MAX);
+    // SAFETY: exec_raw runs the closure in protected mode, so running out of memory while a
+    // table or string is made unwinds (longjmp) to its pcall, not past a Rust frame with a
+    // destructor: the closure owns nothing, and `addresses` has room for every push (no
+    // allocation inside). Three stack slots are made sure of (the list, a tuple, a term);
+    // the list is left on the stack as the result. Indices are within the lengths given.
+    let list = unsafe {
+        lua.exec_raw::<Table>((), |state| {
+            ffi::luaL_checkstack(state, 3, std::ptr::null());
+            ffi::lua_createtable(state, size(tuples.len()), 0);
+            for (i, tuple) in tuples.iter().enumerate() {
+                ffi::lua_createtable(state, size(arity), 0);
+                for (j, term) in tuple.iter().enumerate() {
+                    push_term(state, *term, interner);
+                    ffi::lua_rawseti(state, -2, (j + 1) as ffi::lua_Integer);
+                }
+                addresses.push(ffi::lua_topointer(state, -1) as usize);
+                ffi::lua_rawseti(state, -2, (i + 1) as ffi::lua_Integer);
+            }
+        })?
+    };
+    let list_address = list.to_pointer() as usize;
+    Ok((
+        list,
+        Ours {
+            list: list_address,
+            tuples: addresses,
+        },
+    ))
+}
+
+/// Moves a situation table (SPEC §9's layout) that holds `len` actions to one that keeps the
+/// first `keep` and then holds a new `{name, args}` table per action of `actions` (its name
+/// and its arguments), with raw writes (an axiom may have given the table a metatable: SPEC
+/// §15 rule 22).
+pub fn move_situation(
+    lua: &Lua,
+    table: &Table,
+    keep: usize,
+    len: usize,
+    actions: &[(StrId, Rc<[Term]>)],
+    interner: &Interner,
+) -> mlua::Result<()> {
+    let size = |n: usize| c_int::try_from(n).unwrap_or(c_int::MAX);
+    // SAFETY: exec_raw runs the closure in protected mode with the table at index 1, so
+    // running out of memory while a table or string is made unwinds (longjmp) to its pcall,
+    // not past a Rust frame with a destructor: the closure owns nothing. Three stack slots
+    // are made sure of (an entry, its arguments, a term); nothing is left on the stack.
+    unsafe {
+        lua.exec_raw::<()>(table, |state| {
+            ffi::luaL_checkstack(state, 3, std::ptr::null());
+            for i in (keep + 1..=len).rev() {
+                ffi::lua_pushnil(state);
+                ffi::lua_rawseti(state, 1, i as ffi::lua_Integer);
+            }
+            for (k, (name, args)) in actions.iter().enumerate() {
+                ffi::lua_createtable(state, 2, 0);
+                push_term(state, Term::Str(*name), interner);
+                ffi::lua_rawseti(state, -2, 1);
+                ffi::lua_createtable(state, size(args.len()), 0);
+                for (j, term) in args.iter().enumerate() {
+                    push_term(state, *term, interner);
+                    ffi::lua_rawseti(state, -2, (j + 1) as ffi::lua_Integer);
+                }
+                ffi::lua_rawseti(state, -2, 2);
+                ffi::lua_rawseti(state, 1, (keep + k + 1) as ffi::lua_Integer);
+            }
+            ffi::lua_settop(state, 0);
+        })
+    }
+}
+
+/// Calls `values[0]` with the rest of `values` as its arguments, under `lua_pcall` as Lua's
+/// `pcall` does (an axiom's call): `Ok(result)` with its first result, or `Err(error value)`
+/// when it raised.
+pub fn call_axiom(lua: &Lua, values: Vec<Value>) -> mlua::Result<Result<Value, Value>> {
+    let nargs = c_int::try_from(values.len().saturating_sub(1))
+        .map_err(|_| mlua::Error::runtime("too many arguments"))?;
+    // SAFETY: exec_raw runs the closure in protected mode with the function and its arguments
+    // at 1..; lua_pcall catches every error the call raises (nothing unwinds through here)
+    // and leaves one value, to which the status is added below it (the stack had room for
+    // the function and its arguments, so it has room for one more).
+    let (ok, value) = unsafe {
+        lua.exec_raw::<(bool, Value)>(mlua::MultiValue::from_vec(values), |state| {
+            let status = ffi::lua_pcall(state, nargs, 1, 0);
+            ffi::lua_pushboolean(state, c_int::from(status == ffi::LUA_OK));
+            ffi::lua_rotate(state, -2, 1);
+        })?
+    };
+    Ok(if ok { Ok(value) } else { Err(value) })
 }
 
 /// `Retract`'s loop for a non-table `x` (SPEC §10, §15 rule 30), as a Lua C function of
@@ -236,6 +520,58 @@ pub unsafe extern "C-unwind" fn retract_simple(state: *mut ffi::lua_State) -> c_
 pub fn retract_function(lua: &Lua) -> mlua::Result<mlua::Function> {
     // SAFETY: retract_simple obeys the C-function protocol and raises no error (above).
     unsafe { lua.create_c_function(retract_simple) }
+}
+
+/// The table part of the lowering cache's compiled check (`compile_unchanged` in api.rs's
+/// helper chunk), as a Lua C function of one list `{t1, c1, t2, c2, ...}`: returns nil when
+/// one of the tables has a metatable now (the check's general loop decides then), false when
+/// one whose count `ci` is a number has another number of keys, true otherwise. One call
+/// instead of a `getmetatable` call per table and a `next` call per key.
+///
+/// # Safety
+/// Called by Lua as a C function, with a list at index 1 (the compiled check passes one).
+pub unsafe extern "C-unwind" fn tables_unchanged(state: *mut ffi::lua_State) -> c_int {
+    // Reads are raw, lua_next is given its own keys over tables not modified, and only nil
+    // and booleans are pushed (C functions get LUA_MINSTACK free slots, three are used):
+    // nothing here can raise an error.
+    ffi::lua_settop(state, 1);
+    if ffi::lua_type(state, 1) != ffi::LUA_TTABLE {
+        ffi::lua_pushnil(state);
+        return 1;
+    }
+    let n = ffi::lua_rawlen(state, 1);
+    for i in (1..n).step_by(2) {
+        if ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer) != ffi::LUA_TTABLE
+            || has_metatable(state, 2)
+        {
+            ffi::lua_settop(state, 1);
+            ffi::lua_pushnil(state);
+            return 1;
+        }
+        if ffi::lua_rawgeti(state, 1, (i + 1) as ffi::lua_Integer) == ffi::LUA_TNUMBER {
+            let expected = ffi::lua_tonumber(state, 3);
+            let mut count = 0usize;
+            ffi::lua_pushnil(state);
+            while ffi::lua_next(state, 2) != 0 {
+                count += 1;
+                ffi::lua_settop(state, -2); // keeps the key
+            }
+            if count as f64 != expected {
+                ffi::lua_settop(state, 1);
+                ffi::lua_pushboolean(state, 0);
+                return 1;
+            }
+        }
+        ffi::lua_settop(state, 1);
+    }
+    ffi::lua_pushboolean(state, 1);
+    1
+}
+
+/// `tables_unchanged` as a Lua function.
+pub fn tables_unchanged_function(lua: &Lua) -> mlua::Result<mlua::Function> {
+    // SAFETY: tables_unchanged obeys the C-function protocol and raises no error (above).
+    unsafe { lua.create_c_function(tables_unchanged) }
 }
 
 /// `has_fval`'s atom `{F, {t1, ..., tk}}` read raw (SPEC §10, §15 rule 24): the fluent and

@@ -76,6 +76,11 @@ impl Tree {
         node
     }
 
+    /// Whether `a` is `b` or one of its ancestors.
+    pub fn is_ancestor(&self, a: NodeId, b: NodeId) -> bool {
+        self.depth(a) <= self.depth(b) && self.ancestor_at(b, self.depth(a)) == a
+    }
+
     /// The deepest common ancestor of two nodes.
     pub fn common_ancestor(&self, a: NodeId, b: NodeId) -> NodeId {
         let depth = self.depth(a).min(self.depth(b));
@@ -119,5 +124,7 @@ mod tests {
         assert_eq!(tree.common_ancestor(b, c), a);
         assert_eq!(tree.path_down(ROOT, b), vec![a, b]);
         assert_eq!(tree.history(c), vec![a, c]);
+        assert!(tree.is_ancestor(a, c) && tree.is_ancestor(c, c) && tree.is_ancestor(ROOT, b));
+        assert!(!tree.is_ancestor(b, c) && !tree.is_ancestor(c, a));
     }
 }

@@ -30,6 +30,10 @@ pub trait Host {
     fn initially(&self, world: &World, fluent: FluentId) -> Result<Vec<Tuple>>;
     /// `F.A(args..., prev, s)` where `s` is `node` (the situation before the action);
     /// `reuse` finds an existing tuple equal to given terms, so equal tuples are shared.
+    /// `prev_kept`: the copy of this fluent's value that the host said it kept, on its last
+    /// effect call for the fluent, is `prev` (nothing changed the fluent in between), so the
+    /// host may hand that copy over instead of making one. Returns the value and whether the
+    /// host keeps a copy of it.
     #[allow(clippy::too_many_arguments)]
     fn effect(
         &self,
@@ -39,9 +43,10 @@ pub trait Host {
         axiom: AxiomId,
         args: &[Term],
         prev: &[Tuple],
+        prev_kept: bool,
         node: NodeId,
         reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-    ) -> Result<Vec<Tuple>>;
+    ) -> Result<(Vec<Tuple>, bool)>;
 }
 
 pub struct World {

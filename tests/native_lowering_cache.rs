@@ -162,6 +162,20 @@ const CASES: &[Case] = &[
         change: "close = {name = 'close', Poss = function() return false end}",
     },
     Case {
+        // The check compares tables by identity: an __eq that claims equality is not asked
+        // (Lua 5.4 and LuaJIT ask either operand's __eq; Lua 5.1 only when both share it).
+        name: "declaration table replaced by one whose __eq says equal",
+        setup: "",
+        change: "close = setmetatable({name = 'close', Poss = function() return false end}, \
+                 {__eq = function() return true end})",
+    },
+    Case {
+        name: "a set loses a key and gets a metatable that offers it",
+        setup: "",
+        change: "D_act.close = nil; \
+                 setmetatable(D_act, {__index = function(t, k) return k == 'close' or nil end})",
+    },
+    Case {
         name: "unreached procedure added",
         setup: "",
         change: "D_proc.proc_extra = true; proc_extra = {name = 'x', {}, {{'nosuch'}}}",
