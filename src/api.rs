@@ -191,9 +191,12 @@ function M.Member(v, list)
 end
 
 local helpers = {}
--- The message of an error an axiom raised (Lua's tostring, as pcall's callers print it).
-function helpers.tostring(e)
-  return tostring(e)
+-- Calls an axiom: true, result or false, message. (A Lua function: on LuaJIT, calling the
+-- axiom with lua_pcall from Rust instead took about 1.5x the instructions per Poss call.)
+function helpers.invoke(f, ...)
+  local ok, r = pcall(f, ...)
+  if ok then return true, r end
+  return false, tostring(r)
 end
 -- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
 -- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero (kind

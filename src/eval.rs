@@ -99,6 +99,8 @@ pub struct Machine {
     steps: u64,
     longest: NodeId,
     state: State,
+    /// The argument list of every action performed without arguments.
+    no_args: Rc<[Term]>,
 }
 
 fn env_of(bindings: &Bindings) -> Env {
@@ -128,6 +130,7 @@ impl Machine {
             steps: 0,
             longest: start,
             state: State::Fresh,
+            no_args: Rc::from([]),
         }
     }
 
@@ -284,7 +287,13 @@ impl Machine {
                             });
                         }
                     }
-                    let args: Rc<[Term]> = args.iter().map(|a| resolve(*a, &env)).collect();
+                    // Actions without arguments share one empty list (a long execution keeps
+                    // one per node).
+                    let args: Rc<[Term]> = if args.is_empty() {
+                        self.no_args.clone()
+                    } else {
+                        args.iter().map(|a| resolve(*a, &env)).collect()
+                    };
                     if !host.possible(&self.world, *action, &args, self.node)? {
                         return Ok(false);
                     }

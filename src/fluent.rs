@@ -43,10 +43,11 @@ struct Cursor {
 }
 
 /// How an action changed a fluent's value: these slots were removed (in this order), then
-/// these tuples appended.
+/// these tuples appended. Boxed slices, exactly as long as their contents: a long execution
+/// keeps one edit per action and fluent it changed (elevator(10000): 30 000).
 struct Edit {
-    removed: Vec<(u32, Tuple)>,
-    appended: Vec<Tuple>,
+    removed: Box<[(u32, Tuple)]>,
+    appended: Box<[Tuple]>,
 }
 
 impl Cursor {
@@ -150,8 +151,11 @@ impl Cursor {
                     .is_some_and(|slot| !removed_slots.contains(slot));
                 !duplicate_of_kept && seen.insert(t.clone())
             })
-            .collect();
-        Edit { removed, appended }
+            .collect::<Vec<_>>();
+        Edit {
+            removed: removed.into_boxed_slice(),
+            appended: appended.into_boxed_slice(),
+        }
     }
 }
 

@@ -12,7 +12,7 @@
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
-use mlua::{Function, Lua, Table, Value, WeakLua};
+use mlua::{Function, Lua, MultiValue, Table, Value, WeakLua};
 
 use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
@@ -49,7 +49,7 @@ pub struct Shared {
 
 /// The Lua helpers through which axioms are called (api.rs's helper chunk), fetched once.
 pub struct Helpers {
-    pub tostring: Function,
+    pub invoke: Function,
     pub unchanged: Function,
     pub compile_unchanged: Function,
 }
@@ -65,7 +65,7 @@ impl Shared {
             .map_err(host_error)?;
         let get = |name: &str| -> Result<Function> { table.raw_get(name).map_err(host_error) };
         let helpers = Rc::new(Helpers {
-            tostring: get("tostring")?,
+            invoke: get("invoke")?,
             unchanged: get("unchanged")?,
             compile_unchanged: get("compile_unchanged")?,
         });
@@ -114,7 +114,7 @@ struct SitTable {
 pub struct LuaHost {
     lua: WeakLua,
     axioms: Table,
-    tostring: Function,
+    invoke: Function,
     env: Table,
     /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
     /// axioms, and its situation tables are recognized. A helper's host (`holds`,
@@ -173,7 +173,7 @@ impl LuaHost {
         Ok(LuaHost {
             lua: lua.weak(),
             axioms,
-            tostring: helpers.tostring.clone(),
+            invoke: helpers.invoke.clone(),
             env,
             search,
             shared,
@@ -391,8 +391,8 @@ impl LuaHost {
     }
 
     /// Calls axiom `axiom` with the terms `args`, then `prev` (if any), then the situation
-    /// of `node` (if any, pinned for the call), under `lua_pcall` (`raw_lua::call_axiom`).
-    /// Errors come back prefixed with `origin`.
+    /// of `node` (if any, pinned for the call), through the pcall helper. Errors come back
+    /// prefixed with `origin`.
     fn call(
         &self,
         world: &World,
@@ -413,15 +413,14 @@ impl LuaHost {
         if node.is_some() {
             values.push(sit);
         }
-        let result = raw_lua::call_axiom(&lua, values);
+        let result = self
+            .invoke
+            .call::<(bool, Value)>(MultiValue::from_vec(values));
         drop(guard);
         let message = match result {
-            Ok(Ok(value)) => return Ok(value),
-            // Lua's pcall and tostring: the message of a non-string error value.
-            Ok(Err(error)) => match self.tostring.call::<mlua::LuaString>(error) {
-                Ok(text) => text.to_string_lossy(),
-                Err(e) => e.to_string(),
-            },
+            Ok((true, value)) => return Ok(value),
+            Ok((false, Value::String(message))) => message.to_string_lossy(),
+            Ok((false, other)) => format!("{other:?}"),
             Err(e) => e.to_string(),
         };
         Err(Error::Axiom {

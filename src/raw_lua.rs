@@ -1,20 +1,23 @@
 //! The hot loops over Lua tables, through Lua's C API instead of mlua's handles: building
 //! an effect axiom's `prev`, checking and reading a fluent value an axiom returned (and
-//! whether it is still that `prev`), reading `has_fval`'s atom inside an axiom, and
-//! `Retract`'s pass over a list.
+//! whether it is still that `prev`), moving a situation table, reading `has_fval`'s atom
+//! inside an axiom, the lowering check's pass over its tables, and `Retract`'s pass over a
+//! list.
 //!
 //! In: tuples to build a list of; a value table (a list of tuples) and its fluent's arity,
-//! with the `prev` it may still be; an atom table and the running domain; for `Retract`, a
-//! list and a non-table term. Out: the new list; the value's terms, flat, or what is wrong
+//! with the `prev` it may still be; a situation table and the actions to append; an atom
+//! table and the running domain; the lowering check's tables and key counts; for `Retract`,
+//! a list and a non-table term. Out: the new list; the value's terms, flat, or what is wrong
 //! with it (the same codes the Lua `flatten` helper gave), and whether it is still ours; the
-//! atom's fluent and arguments, or nothing when it is unusual; the list compacted in place.
+//! moved table; the atom's fluent and arguments, or nothing when it is unusual; whether the
+//! tables are unchanged; the list compacted in place.
 //! Invariant: the loops that read make only raw reads (`lua_rawgeti`, `lua_rawlen`,
 //! `lua_rawequal`, `lua_next` with the keys it gave, `lua_getmetatable`, `lua_topointer`,
 //! `lua_type`, `lua_to*` on values of the matching type) and writes to keys that are present,
 //! so they allocate nothing in Lua, call no metamethod and raise no Lua error: no `longjmp`
 //! can cross the Rust frames, and SPEC §15 rule 1 (values are read raw) holds by
-//! construction. The one loop that allocates (`new_list`) runs in protected mode, in a
-//! closure that owns nothing a `longjmp` could skip the destructor of.
+//! construction. The loops that allocate (`new_list`, `move_situation`) run in protected
+//! mode, in closures that own nothing a `longjmp` could skip the destructor of.
 //!
 //! Why `unsafe` here and nowhere else, measured (valgrind's instruction counts, stock Lua 5.4,
 //! `benches/profile.sh elevator 400 first`, `benches/instructions.sh`, and benches/README.md
@@ -28,7 +31,7 @@
 use std::os::raw::c_int;
 use std::rc::Rc;
 
-use mlua::{ffi, Lua, Table, Value};
+use mlua::{ffi, Lua, Table};
 
 use crate::domain::{Domain, Named};
 use crate::term::{Interner, StrId, Term, Tuple};
@@ -444,26 +447,6 @@ pub fn move_situation(
             ffi::lua_settop(state, 0);
         })
     }
-}
-
-/// Calls `values[0]` with the rest of `values` as its arguments, under `lua_pcall` as Lua's
-/// `pcall` does (an axiom's call): `Ok(result)` with its first result, or `Err(error value)`
-/// when it raised.
-pub fn call_axiom(lua: &Lua, values: Vec<Value>) -> mlua::Result<Result<Value, Value>> {
-    let nargs = c_int::try_from(values.len().saturating_sub(1))
-        .map_err(|_| mlua::Error::runtime("too many arguments"))?;
-    // SAFETY: exec_raw runs the closure in protected mode with the function and its arguments
-    // at 1..; lua_pcall catches every error the call raises (nothing unwinds through here)
-    // and leaves one value, to which the status is added below it (the stack had room for
-    // the function and its arguments, so it has room for one more).
-    let (ok, value) = unsafe {
-        lua.exec_raw::<(bool, Value)>(mlua::MultiValue::from_vec(values), |state| {
-            let status = ffi::lua_pcall(state, nargs, 1, 0);
-            ffi::lua_pushboolean(state, c_int::from(status == ffi::LUA_OK));
-            ffi::lua_rotate(state, -2, 1);
-        })?
-    };
-    Ok(if ok { Ok(value) } else { Err(value) })
 }
 
 /// `Retract`'s loop for a non-table `x` (SPEC §10, §15 rule 30), as a Lua C function of
