@@ -56,32 +56,7 @@ M.solutions = function(...)
   end
 end
 M.holds = wrap1(raw.holds)
--- has_fval's tuples come back flat (`true, nil, k, terms...`); built here into new tables.
-local has_fval_raw = raw.has_fval
-local function has_fval_result(ok, value, k, ...)
-  if not ok then error(value, 3) end
-  if k == nil then return value end
-  local flat, list, n = { ... }, {}, select("#", ...)
-  if k == 1 then
-    for i = 1, n do list[i] = { flat[i] } end
-  elseif k == 2 then
-    local j = 0
-    for i = 1, n, 2 do j = j + 1; list[j] = { flat[i], flat[i + 1] } end
-  else
-    local j = 0
-    for i = 1, n, k do
-      local t = {}
-      for m = 1, k do t[m] = flat[i + m - 1] end
-      j = j + 1
-      list[j] = t
-    end
-  end
-  return list
-end
-M.has_fval = function(...)
-  local result = has_fval_result(has_fval_raw(...))
-  return result
-end
+M.has_fval = wrap1(raw.has_fval)
 
 -- Set, Retract, Member (SPEC §10, §15 rule 30) run in Lua: they are called from the
 -- domain's own Lua code, element by element, where a crossing into Rust would cost more
@@ -768,39 +743,12 @@ fn answer(
     if matching.is_empty() {
         return Ok(vec![Value::Boolean(false)]);
     }
+    // A new list of new tuple tables (SPEC §10), built raw.
     let arity = matching[0].len();
-    if matching.len() * arity <= FLAT_RESULT_LIMIT {
-        // `nil, k, terms...`: the Lua wrapper builds the tuples, far cheaper than table
-        // operations from Rust.
-        let mut values = Vec::with_capacity(2 + matching.len() * arity);
-        values.push(Value::Nil);
-        values.push(Value::Integer(arity as i64));
-        for tuple in &matching {
-            for term in tuple.iter() {
-                values.push(host.value_of(lua, world, *term)?);
-            }
-        }
-        return Ok(values);
-    }
-    let list = lua
-        .create_table_with_capacity(matching.len(), 0)
+    let (list, _) = crate::raw_lua::new_list(lua, &matching, arity, &world.interner.borrow())
         .map_err(self::host)?;
-    for (i, tuple) in matching.iter().enumerate() {
-        let t = lua
-            .create_table_with_capacity(tuple.len(), 0)
-            .map_err(self::host)?;
-        for (j, term) in tuple.iter().enumerate() {
-            t.raw_set(j + 1, LuaHost::term_value(lua, world, *term)?)
-                .map_err(self::host)?;
-        }
-        list.raw_set(i + 1, t).map_err(self::host)?;
-    }
     Ok(vec![Value::Table(list)])
 }
-
-/// The most terms a `has_fval` result passes to Lua as values (within every host's stack
-/// limits for a C function's results); a larger one is built as a table here.
-const FLAT_RESULT_LIMIT: usize = 2000;
 
 type Impl = fn(&Lua, &MultiValue) -> Result<Vec<Value>>;
 
