@@ -355,7 +355,7 @@ impl Machine {
                                 self.push_choice(
                                     cont,
                                     Alternative::Witnesses {
-                                        solver: Box::new(solver),
+                                        solver: solver.into_kept(),
                                         then: *then_branch,
                                     },
                                 );
@@ -389,7 +389,7 @@ impl Machine {
                             self.push_choice(
                                 body_next.clone(),
                                 Alternative::Witnesses {
-                                    solver: Box::new(solver),
+                                    solver: solver.into_kept(),
                                     then: *body,
                                 },
                             );
@@ -424,7 +424,7 @@ impl Machine {
                     self.push_choice(
                         cont,
                         Alternative::Witnesses {
-                            solver: Box::new(solver),
+                            solver: solver.into_kept(),
                             then: *rest,
                         },
                     );

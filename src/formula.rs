@@ -97,6 +97,15 @@ fn value(operand: Operand, bindings: &Bindings) -> Option<Term> {
 }
 
 impl Solver {
+    /// The solver, boxed with its lists cut to their length, to be kept in a choice point
+    /// until the search backtracks into it (a long execution keeps one per loop iteration).
+    pub fn into_kept(mut self) -> Box<Solver> {
+        self.bindings.shrink_to_fit();
+        self.trail.shrink_to_fit();
+        self.choices.shrink_to_fit();
+        Box::new(self)
+    }
+
     pub fn new(formula: FormulaId, node: NodeId, bindings: Bindings) -> Solver {
         Solver {
             node,
