@@ -28,8 +28,8 @@ use crate::world::World;
 /// caller's position, and the pcall helper through which axioms are called.
 const WRAPPERS: &str = r##"
 local raw = ...
-local error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable, next =
-  error, pcall, tostring, type, rawget, rawset, rawequal, select, getmetatable, next
+local error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next =
+  error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next
 local rawlen = rawlen or function(t) return #t end
 local retract_simple = raw.retract_simple
 local tables_unchanged = raw.tables_unchanged
@@ -744,9 +744,8 @@ fn answer(
         return Ok(vec![Value::Boolean(false)]);
     }
     // A new list of new tuple tables (SPEC §10), built raw.
-    let arity = matching[0].len();
-    let (list, _) = crate::raw_lua::new_list(lua, &matching, arity, &world.interner.borrow())
-        .map_err(self::host)?;
+    let (list, _) =
+        crate::raw_lua::new_list(lua, &matching, &world.interner.borrow()).map_err(self::host)?;
     Ok(vec![Value::Table(list)])
 }
 

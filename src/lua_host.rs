@@ -205,7 +205,7 @@ impl LuaHost {
             .map(|sit| sit.node)
     }
 
-    pub fn term_value(lua: &Lua, world: &World, term: Term) -> Result<Value> {
+    fn term_value(lua: &Lua, world: &World, term: Term) -> Result<Value> {
         Ok(match term {
             Term::Bool(b) => Value::Boolean(b),
             Term::Int(i) => Value::Integer(i),
@@ -523,8 +523,8 @@ impl Host for LuaHost {
         } else if let Some(KeptValue { list, ours }) = kept {
             (Value::Table(list), Some(ours))
         } else {
-            let (list, ours) = raw_lua::new_list(&lua, prev, arity, &world.interner.borrow())
-                .map_err(host_error)?;
+            let (list, ours) =
+                raw_lua::new_list(&lua, prev, &world.interner.borrow()).map_err(host_error)?;
             (Value::Table(list), Some(ours))
         };
         let value = self.call(

@@ -368,16 +368,28 @@ unsafe fn push_term(state: *mut ffi::lua_State, term: Term, interner: &Interner)
     }
 }
 
+/// A Lua table size hint for `n` elements (a hint only: larger counts are capped).
+fn size_hint(n: usize) -> c_int {
+    c_int::try_from(n).unwrap_or(c_int::MAX)
+}
+
+/// Pushes a new table whose elements `1..=n` are `terms` (a tuple, or an action's arguments).
+///
+/// # Safety
+/// `state` is a valid Lua state with two free stack slots, in protected mode (making the
+/// table and pushing a string may allocate, and raise on running out of memory).
+unsafe fn push_terms_table(state: *mut ffi::lua_State, terms: &[Term], interner: &Interner) {
+    ffi::lua_createtable(state, size_hint(terms.len()), 0);
+    for (j, term) in terms.iter().enumerate() {
+        push_term(state, *term, interner);
+        ffi::lua_rawseti(state, -2, (j + 1) as ffi::lua_Integer);
+    }
+}
+
 /// A new list of new tuple tables holding `tuples` (SPEC §15 rule 21: an effect axiom's
 /// `prev`), built raw, with the addresses [`flatten`] checks a returned value against.
-pub fn new_list(
-    lua: &Lua,
-    tuples: &[Tuple],
-    arity: usize,
-    interner: &Interner,
-) -> mlua::Result<(Table, Ours)> {
+pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Result<(Table, Ours)> {
     let mut addresses = Vec::with_capacity(tuples.len());
-    let size = |n: usize| c_int::try_from(n).unwrap_or(c_int::MAX);
     // SAFETY: exec_raw runs the closure in protected mode, so running out of memory while a
     // table or string is made unwinds (longjmp) to its pcall, not past a Rust frame with a
     // destructor: the closure owns nothing, and `addresses` has room for every push (no
@@ -386,13 +398,9 @@ pub fn new_list(
     let list = unsafe {
         lua.exec_raw::<Table>((), |state| {
             ffi::luaL_checkstack(state, 3, std::ptr::null());
-            ffi::lua_createtable(state, size(tuples.len()), 0);
+            ffi::lua_createtable(state, size_hint(tuples.len()), 0);
             for (i, tuple) in tuples.iter().enumerate() {
-                ffi::lua_createtable(state, size(arity), 0);
-                for (j, term) in tuple.iter().enumerate() {
-                    push_term(state, *term, interner);
-                    ffi::lua_rawseti(state, -2, (j + 1) as ffi::lua_Integer);
-                }
+                push_terms_table(state, tuple, interner);
                 addresses.push(ffi::lua_topointer(state, -1) as usize);
                 ffi::lua_rawseti(state, -2, (i + 1) as ffi::lua_Integer);
             }
@@ -420,7 +428,6 @@ pub fn move_situation(
     actions: &[(StrId, Rc<[Term]>)],
     interner: &Interner,
 ) -> mlua::Result<()> {
-    let size = |n: usize| c_int::try_from(n).unwrap_or(c_int::MAX);
     // SAFETY: exec_raw runs the closure in protected mode with the table at index 1, so
     // running out of memory while a table or string is made unwinds (longjmp) to its pcall,
     // not past a Rust frame with a destructor: the closure owns nothing. Three stack slots
@@ -436,11 +443,7 @@ pub fn move_situation(
                 ffi::lua_createtable(state, 2, 0);
                 push_term(state, Term::Str(*name), interner);
                 ffi::lua_rawseti(state, -2, 1);
-                ffi::lua_createtable(state, size(args.len()), 0);
-                for (j, term) in args.iter().enumerate() {
-                    push_term(state, *term, interner);
-                    ffi::lua_rawseti(state, -2, (j + 1) as ffi::lua_Integer);
-                }
+                push_terms_table(state, args, interner);
                 ffi::lua_rawseti(state, -2, 2);
                 ffi::lua_rawseti(state, 1, (keep + k + 1) as ffi::lua_Integer);
             }
