@@ -7,7 +7,10 @@
 //! before timing), the `Poss` and effect-axiom calls of one search (counted in a separate,
 //! untimed run), the median cost of one call of a trivial Lua function from Rust through
 //! mlua with the same kind of arguments (an integer and a table), their product, and the
-//! ratio of the `Do` time to it (the measurement issue asks for at most 2).
+//! ratio of the `Do` time to it (the measurement issue asks for at most 2). Then a floor no
+//! backend can go under: the domain's own effect-axiom work, the same `on.turnoff` and
+//! `currentFloor.up` calls with the same arguments in the same order, made from a Lua loop
+//! (no crossing, no `Poss`), plus the calls × call product; and the ratio of `Do` to it.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -75,9 +78,42 @@ fn call_cost(lua: &Lua) -> mlua::Result<f64> {
     Ok(median(samples))
 }
 
+/// The domain's own effect-axiom work in one search of elevator(F), as a Lua loop: each
+/// `on.turnoff(n, prev)` on the list the previous one returned (what native hands over,
+/// README "Decisions"), from `on.initially()`'s list, and the `currentFloor.up(n)` of each
+/// floor served. Gives a function that makes the list (untimed) and one that runs the loop
+/// on it and returns how many buttons are still on. Loaded before the counters wrap them.
+const AXIOMS_ALONE: &str = r#"
+local F = GOLOG_BENCH_F
+local turnoff, up, initially = on.turnoff, currentFloor.up, on.initially
+local prev
+return function() prev = initially() end, function()
+  for n = 1, F do
+    prev = turnoff(n, prev)
+    up(n)
+  end
+  return #prev
+end
+"#;
+
+/// The median time of the domain's own effect-axiom work (see [`AXIOMS_ALONE`]).
+fn axioms_alone(lua: &Lua, runs: usize) -> mlua::Result<f64> {
+    let (setup, run): (Function, Function) = lua.load(AXIOMS_ALONE).eval()?;
+    let mut samples = Vec::new();
+    for _ in 0..runs {
+        setup.call::<()>(())?;
+        lua.gc_collect()?;
+        let start = Instant::now();
+        let left: i64 = run.call(())?;
+        samples.push(start.elapsed().as_secs_f64());
+        assert_eq!(left, 0, "the turnoffs left buttons on");
+    }
+    Ok(median(samples))
+}
+
 fn main() -> mlua::Result<()> {
-    println!("| F | one Do | Poss calls | effect calls | one Rust→Lua call | calls × call | Do / (calls × call) |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| F | one Do | Poss calls | effect calls | one Rust→Lua call | calls × call | Do / (calls × call) | effect axioms alone | floor: alone + calls × call | Do / floor |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for &floors in SIZES {
         let (lua, do_function, program, first) = load(floors)?;
         lua.load(native_common::TRACE).exec()?;
@@ -99,6 +135,7 @@ fn main() -> mlua::Result<()> {
             times.push(start.elapsed().as_secs_f64());
         }
         let time = median(times);
+        let alone = axioms_alone(&lua, runs)?;
 
         let counts: Function = lua.load(COUNT).eval()?;
         let _: (Table, bool) = do_function.call((program.clone(), lua.create_table()?))?;
@@ -106,12 +143,16 @@ fn main() -> mlua::Result<()> {
 
         let cost = call_cost(&lua)?;
         let product = (poss + effects) as f64 * cost;
+        let floor = alone + product;
         println!(
-            "| {floors} | {:.3} ms | {poss} | {effects} | {:.0} ns | {:.3} ms | {:.1} |",
+            "| {floors} | {:.3} ms | {poss} | {effects} | {:.0} ns | {:.3} ms | {:.1} | {:.3} ms | {:.3} ms | {:.1} |",
             time * 1e3,
             cost * 1e9,
             product * 1e3,
-            time / product
+            time / product,
+            alone * 1e3,
+            floor * 1e3,
+            time / floor
         );
     }
     Ok(())

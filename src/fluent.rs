@@ -168,10 +168,31 @@ fn dedup(tuples: Vec<Tuple>) -> Vec<Tuple> {
         .collect()
 }
 
+/// Every edit computed, by node and fluent: the edits themselves in one list (one
+/// allocation for all of them, where a map of boxed edits took one each), the map holding
+/// their places in it.
+#[derive(Default)]
+struct Edits {
+    at: AHashMap<(NodeId, FluentId), u32>,
+    list: Vec<Edit>,
+}
+
+impl Edits {
+    fn get(&self, node: NodeId, fluent: FluentId) -> Option<&Edit> {
+        let i = *self.at.get(&(node, fluent))?;
+        self.list.get(i as usize)
+    }
+
+    fn insert(&mut self, node: NodeId, fluent: FluentId, edit: Edit) {
+        self.at.insert((node, fluent), self.list.len() as u32);
+        self.list.push(edit);
+    }
+}
+
 /// The values of every fluent of a domain along one situation tree.
 pub struct FluentStore {
     cursors: Vec<RefCell<Cursor>>,
-    edits: RefCell<AHashMap<(NodeId, FluentId), Rc<Edit>>>,
+    edits: RefCell<Edits>,
     /// Per fluent, the node of the last edit computed, when the host kept a copy of the
     /// value there (`Host::effect`). Every edit computed replaces it, so when it is an
     /// ancestor of (or is) a node, no edit of the fluent lies between: the value is the same.
@@ -188,7 +209,7 @@ impl FluentStore {
             cursors: (0..n_fluents)
                 .map(|_| RefCell::new(Cursor::new()))
                 .collect(),
-            edits: RefCell::new(AHashMap::default()),
+            edits: RefCell::new(Edits::default()),
             kept: (0..n_fluents).map(|_| Cell::new(None)).collect(),
         }
     }
@@ -233,7 +254,7 @@ impl FluentStore {
                 let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
                 let mut node = current;
                 while node != common {
-                    if let Some(edit) = edits.get(&(node, fluent)) {
+                    if let Some(edit) = edits.get(node, fluent) {
                         cursor.undo(edit);
                     }
                     node = tree.parent(node);
@@ -249,17 +270,14 @@ impl FluentStore {
                     let (action, args) = tree.action(node);
                     (action, args.clone())
                 };
-                let known = self
-                    .edits
-                    .try_borrow()
-                    .map_err(|_| busy())?
-                    .get(&(node, fluent))
-                    .cloned();
-                if let Some(edit) = known {
-                    let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
-                    cursor.redo(&edit);
-                    cursor.node = Some(node);
-                    continue;
+                {
+                    let edits = self.edits.try_borrow().map_err(|_| busy())?;
+                    if let Some(edit) = edits.get(node, fluent) {
+                        let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
+                        cursor.redo(edit);
+                        cursor.node = Some(node);
+                        continue;
+                    }
                 }
                 let Some(axiom) = world.domain.effect(action, fluent) else {
                     cell.try_borrow_mut().map_err(|_| busy())?.node = Some(node);
@@ -301,7 +319,7 @@ impl FluentStore {
                     self.seek(world, host, fluent, parent)?;
                 }
                 let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
-                let edit = Rc::new(cursor.diff(new));
+                let edit = cursor.diff(new);
                 cursor.redo(&edit);
                 cursor.node = Some(node);
                 // The host's copy is the value only if no duplicate was dropped from it.
@@ -310,7 +328,7 @@ impl FluentStore {
                 self.edits
                     .try_borrow_mut()
                     .map_err(|_| busy())?
-                    .insert((node, fluent), edit);
+                    .insert(node, fluent, edit);
             }
         }
     }
