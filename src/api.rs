@@ -496,7 +496,7 @@ fn grow(world: &World, actions: Vec<(u32, Rc<[Term]>)>) -> NodeId {
     let mut tree = world.tree.borrow_mut();
     let mut node = ROOT;
     for (action, args) in actions {
-        node = tree.child(node, action, args);
+        node = tree.child(node, action, &args);
     }
     node
 }

@@ -99,8 +99,8 @@ pub struct Machine {
     steps: u64,
     longest: NodeId,
     state: State,
-    /// The argument list of every action performed without arguments.
-    no_args: Rc<[Term]>,
+    /// The arguments of the action being tried (reused from one action to the next).
+    args: Vec<Term>,
 }
 
 fn env_of(bindings: &Bindings) -> Env {
@@ -130,7 +130,7 @@ impl Machine {
             steps: 0,
             longest: start,
             state: State::Fresh,
-            no_args: Rc::from([]),
+            args: Vec::new(),
         }
     }
 
@@ -287,18 +287,18 @@ impl Machine {
                             });
                         }
                     }
-                    // Actions without arguments share one empty list (a long execution keeps
-                    // one per node).
-                    let args: Rc<[Term]> = if args.is_empty() {
-                        self.no_args.clone()
-                    } else {
-                        args.iter().map(|a| resolve(*a, &env)).collect()
-                    };
-                    if !host.possible(&self.world, *action, &args, self.node)? {
+                    // The arguments go into a list kept for the purpose (no allocation per
+                    // action tried), and from there into the tree if Poss holds.
+                    let mut terms = std::mem::take(&mut self.args);
+                    terms.clear();
+                    terms.extend(args.iter().map(|a| resolve(*a, &env)));
+                    let possible = host.possible(&self.world, *action, &terms, self.node);
+                    self.args = terms;
+                    if !possible? {
                         return Ok(false);
                     }
                     let mut tree = self.world.tree.borrow_mut();
-                    self.node = tree.child(self.node, *action, args);
+                    self.node = tree.child(self.node, *action, &self.args);
                     if tree.depth(self.node) > tree.depth(self.longest) {
                         self.longest = self.node;
                     }

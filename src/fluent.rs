@@ -268,7 +268,7 @@ impl FluentStore {
                 let (action, args) = {
                     let tree = world.tree.try_borrow().map_err(|_| busy())?;
                     let (action, args) = tree.action(node);
-                    (action, args.clone())
+                    (action, args.to_vec())
                 };
                 {
                     let edits = self.edits.try_borrow().map_err(|_| busy())?;

@@ -295,17 +295,20 @@ impl LuaHost {
         len: usize,
         path: &[NodeId],
     ) -> Result<()> {
-        let actions: Vec<_> = {
+        // Copied out of the tree, so that no borrow of it is held while Lua runs.
+        let mut names = Vec::with_capacity(path.len());
+        let mut terms = Vec::new();
+        {
             let tree = world.tree.borrow();
-            path.iter()
-                .map(|n| {
-                    let (action, args) = tree.action(*n);
-                    (world.domain.actions[action as usize].name, args.clone())
-                })
-                .collect()
-        };
+            for n in path {
+                let (action, args) = tree.action(*n);
+                names.push((world.domain.actions[action as usize].name, args.len()));
+                terms.extend_from_slice(args);
+            }
+        }
         let interner = world.interner.borrow();
-        raw_lua::move_situation(lua, table, keep, len, &actions, &interner).map_err(host_error)
+        raw_lua::move_situation(lua, table, keep, len, &names, &terms, &interner)
+            .map_err(host_error)
     }
 
     /// A pooled situation table moved to `node` and pinned; its index in the pool.

@@ -29,7 +29,6 @@
 //! unsafe surface is these loops, each documented at its `unsafe` block.
 
 use std::os::raw::c_int;
-use std::rc::Rc;
 
 use mlua::{ffi, Lua, Table};
 
@@ -418,14 +417,15 @@ pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Resul
 
 /// Moves a situation table (SPEC §9's layout) that holds `len` actions to one that keeps the
 /// first `keep` and then holds a new `{name, args}` table per action of `actions` (its name
-/// and its arguments), with raw writes (an axiom may have given the table a metatable: SPEC
-/// §15 rule 22).
+/// and its number of arguments, which are the next ones of `terms`), with raw writes (an
+/// axiom may have given the table a metatable: SPEC §15 rule 22).
 pub fn move_situation(
     lua: &Lua,
     table: &Table,
     keep: usize,
     len: usize,
-    actions: &[(StrId, Rc<[Term]>)],
+    actions: &[(StrId, usize)],
+    terms: &[Term],
     interner: &Interner,
 ) -> mlua::Result<()> {
     // SAFETY: exec_raw runs the closure in protected mode with the table at index 1, so
@@ -439,9 +439,12 @@ pub fn move_situation(
                 ffi::lua_pushnil(state);
                 ffi::lua_rawseti(state, 1, i as ffi::lua_Integer);
             }
-            for (k, (name, args)) in actions.iter().enumerate() {
+            let mut rest = terms;
+            for (k, &(name, n_args)) in actions.iter().enumerate() {
+                let (args, after) = rest.split_at(n_args.min(rest.len()));
+                rest = after;
                 ffi::lua_createtable(state, 2, 0);
-                push_term(state, Term::Str(*name), interner);
+                push_term(state, Term::Str(name), interner);
                 ffi::lua_rawseti(state, -2, 1);
                 push_terms_table(state, args, interner);
                 ffi::lua_rawseti(state, -2, 2);

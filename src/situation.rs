@@ -6,8 +6,6 @@
 //! node's parent has a smaller id and depth one less, and nodes are never changed or freed
 //! while the tree lives (branches of the search share their common prefix).
 
-use std::rc::Rc;
-
 use crate::ast::ActionId;
 use crate::term::Term;
 
@@ -15,17 +13,22 @@ pub type NodeId = u32;
 
 pub const ROOT: NodeId = 0;
 
+/// A node's arguments are `terms[args..args + n_args]` of its tree: one list for every
+/// node's arguments, where a list per node took an allocation each (a long execution keeps
+/// every node: elevator(10000) has 40 002).
 #[derive(Debug)]
 struct Node {
     parent: NodeId,
     depth: u32,
     action: ActionId,
-    args: Rc<[Term]>,
+    args: usize,
+    n_args: u32,
 }
 
 #[derive(Debug)]
 pub struct Tree {
     nodes: Vec<Node>,
+    terms: Vec<Term>,
 }
 
 impl Default for Tree {
@@ -35,21 +38,27 @@ impl Default for Tree {
                 parent: ROOT,
                 depth: 0,
                 action: 0,
-                args: Rc::from([]),
+                args: 0,
+                n_args: 0,
             }],
+            terms: Vec::new(),
         }
     }
 }
 
 impl Tree {
-    /// The situation `do(action(args), parent)`, as a new node.
-    pub fn child(&mut self, parent: NodeId, action: ActionId, args: Rc<[Term]>) -> NodeId {
+    /// The situation `do(action(args), parent)`, as a new node. (`args` has at most 200
+    /// terms: SPEC §15 rule 4.)
+    pub fn child(&mut self, parent: NodeId, action: ActionId, args: &[Term]) -> NodeId {
         let depth = self.nodes[parent as usize].depth + 1;
+        let start = self.terms.len();
+        self.terms.extend_from_slice(args);
         self.nodes.push(Node {
             parent,
             depth,
             action,
-            args,
+            args: start,
+            n_args: args.len() as u32,
         });
         (self.nodes.len() - 1) as NodeId
     }
@@ -63,9 +72,9 @@ impl Tree {
     }
 
     /// The action performed to reach `node` (not meaningful for the root).
-    pub fn action(&self, node: NodeId) -> (ActionId, &Rc<[Term]>) {
+    pub fn action(&self, node: NodeId) -> (ActionId, &[Term]) {
         let n = &self.nodes[node as usize];
-        (n.action, &n.args)
+        (n.action, &self.terms[n.args..n.args + n.n_args as usize])
     }
 
     /// The ancestor of `node` at `depth` (at most the node's own depth).
@@ -118,13 +127,16 @@ mod tests {
     #[test]
     fn common_ancestor_of_two_branches() {
         let mut tree = Tree::default();
-        let a = tree.child(ROOT, 0, Rc::from([]));
-        let b = tree.child(a, 0, Rc::from([]));
-        let c = tree.child(a, 1, Rc::from([]));
+        let a = tree.child(ROOT, 0, &[]);
+        let b = tree.child(a, 0, &[Term::Int(2)]);
+        let c = tree.child(a, 1, &[Term::Int(3), Term::Bool(true)]);
         assert_eq!(tree.common_ancestor(b, c), a);
         assert_eq!(tree.path_down(ROOT, b), vec![a, b]);
         assert_eq!(tree.history(c), vec![a, c]);
         assert!(tree.is_ancestor(a, c) && tree.is_ancestor(c, c) && tree.is_ancestor(ROOT, b));
         assert!(!tree.is_ancestor(b, c) && !tree.is_ancestor(c, a));
+        assert_eq!(tree.action(a), (0, &[][..]));
+        assert_eq!(tree.action(b), (0, &[Term::Int(2)][..]));
+        assert_eq!(tree.action(c), (1, &[Term::Int(3), Term::Bool(true)][..]));
     }
 }
