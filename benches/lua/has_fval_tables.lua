@@ -1,6 +1,6 @@
 -- has_fval_tables.lua: what SPEC section 10 asks of has_fval in queens(N), in plain Lua and
 -- without any backend: the time to build one result list of TUPLES new {r, c} tables (the
--- placed queens a Poss call of queens reads; about ten on average in queens(20)'s search).
+-- placed queens a Poss call of queens reads; 13.8 on average in queens(20)'s search).
 -- benches/README.md compares it with what a Poss call may take for queens(20) to be 20x
 -- faster than SWI-Prolog.
 --   lua5.4 benches/lua/has_fval_tables.lua [TUPLES] [LISTS]
