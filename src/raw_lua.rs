@@ -483,14 +483,17 @@ pub unsafe extern "C-unwind" fn retract_simple(state: *mut ffi::lua_State) -> c_
     }
     let mut kept = 0usize;
     for i in 1..=n {
-        ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer); // the item, at 3
-        let same = ffi::lua_rawequal(state, 3, 2) != 0
-            || (ffi::lua_type(state, 3) == ffi::LUA_TTABLE && ffi::lua_rawlen(state, 3) == 1 && {
+        // The item, at 3. A table is never raw-equal to `x`, which is not one.
+        let same = if ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer) == ffi::LUA_TTABLE {
+            ffi::lua_rawlen(state, 3) == 1 && {
                 ffi::lua_rawgeti(state, 3, 1);
                 let same = ffi::lua_rawequal(state, 4, 2) != 0;
                 ffi::lua_settop(state, 3);
                 same
-            });
+            }
+        } else {
+            ffi::lua_rawequal(state, 3, 2) != 0
+        };
         if same {
             ffi::lua_settop(state, 2);
         } else {
