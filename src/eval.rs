@@ -289,12 +289,9 @@ impl Machine {
                     }
                     // The arguments go into a list kept for the purpose (no allocation per
                     // action tried), and from there into the tree if Poss holds.
-                    let mut terms = std::mem::take(&mut self.args);
-                    terms.clear();
-                    terms.extend(args.iter().map(|a| resolve(*a, &env)));
-                    let possible = host.possible(&self.world, *action, &terms, self.node);
-                    self.args = terms;
-                    if !possible? {
+                    self.args.clear();
+                    self.args.extend(args.iter().map(|a| resolve(*a, &env)));
+                    if !host.possible(&self.world, *action, &self.args, self.node)? {
                         return Ok(false);
                     }
                     let mut tree = self.world.tree.borrow_mut();

@@ -265,11 +265,7 @@ impl FluentStore {
             let path = tree.path_down(current, target);
             drop(tree);
             for node in path {
-                let (action, args) = {
-                    let tree = world.tree.try_borrow().map_err(|_| busy())?;
-                    let (action, args) = tree.action(node);
-                    (action, args.to_vec())
-                };
+                let action = world.tree.try_borrow().map_err(|_| busy())?.action(node).0;
                 {
                     let edits = self.edits.try_borrow().map_err(|_| busy())?;
                     if let Some(edit) = edits.get(node, fluent) {
@@ -283,11 +279,14 @@ impl FluentStore {
                     cell.try_borrow_mut().map_err(|_| busy())?.node = Some(node);
                     continue;
                 };
-                let (parent, prev_kept) = {
+                // The arguments are copied out: no borrow of the tree is held while the axiom
+                // runs.
+                let (parent, prev_kept, args) = {
                     let tree = world.tree.try_borrow().map_err(|_| busy())?;
                     let parent = tree.parent(node);
                     let kept = self.kept[fluent as usize].take();
-                    (parent, kept.is_some_and(|k| tree.is_ancestor(k, parent)))
+                    let prev_kept = kept.is_some_and(|k| tree.is_ancestor(k, parent));
+                    (parent, prev_kept, tree.action(node).1.to_vec())
                 };
                 let prev: Vec<Tuple> = {
                     let cursor = cell.try_borrow().map_err(|_| busy())?;
