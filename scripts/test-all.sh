@@ -4,7 +4,7 @@
 #  1. cargo test: unit and integration tests under the embedded Lua 5.4, among them the compat
 #     corpus on both backends, the differential property tests and the hostile-input suite.
 #  2. The hostile-input suite again on an unoptimized build, and the differential property
-#     tests again under embedded Lua 5.1 and LuaJIT builds.
+#     tests and the out-of-memory tests again under embedded Lua 5.1 and LuaJIT builds.
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit.
 #  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
@@ -40,9 +40,9 @@ echo "== hostile-input suite on an unoptimized build (opt-level 0: the largest s
 CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --test hostile
 
 for host in lua51 luajit; do
-  echo "== differential property tests (embedded $host)"
+  echo "== differential property tests and running out of memory (embedded $host)"
   PROPTEST_CASES="${PROPTEST_CASES:-500}" cargo test --no-default-features \
-    --features "$host,vendored" --test differential
+    --features "$host,vendored" --test differential --test native_memory
 done
 
 for host in lua51 lua54 luajit; do

@@ -18,7 +18,7 @@ use crate::eval::{Limits, Machine};
 use crate::formula::{check, Ctx};
 use crate::lower::{atom_query_in, describe, helper_env, read_opts, with_stack, Lowerer};
 use crate::lowering_cache::Lowered;
-use crate::lua_host::{Active, LuaHost, Running, Shared};
+use crate::lua_host::{host_error as host, Active, LuaHost, Running, Shared};
 use crate::read_log::{unrecorded, Recording};
 use crate::situation::{NodeId, ROOT};
 use crate::term::{Interner, Term};
@@ -33,25 +33,28 @@ local error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next
 local rawlen = rawlen or function(t) return #t end
 local retract_simple = raw.retract_simple
 local tables_unchanged = raw.tables_unchanged
+-- Raised when Lua had no memory left even for the message (api.rs, `message`): a constant,
+-- made when this chunk loads.
+local OUT_OF_MEMORY = "golog: not enough memory"
 local function wrap1(f)
   return function(...)
     local ok, a = f(...)
-    if not ok then error(a, 2) end
+    if not ok then error(a or OUT_OF_MEMORY, 2) end
     return a
   end
 end
 local M = {}
 M.Do = function(...)
   local ok, a, b = raw.Do(...)
-  if not ok then error(a, 2) end
+  if not ok then error(a or OUT_OF_MEMORY, 2) end
   return a, b
 end
 M.solutions = function(...)
   local ok, step = raw.solutions(...)
-  if not ok then error(step, 2) end
+  if not ok then error(step or OUT_OF_MEMORY, 2) end
   return function()
     local ok2, s2 = step()
-    if not ok2 then error(s2, 2) end
+    if not ok2 then error(s2 or OUT_OF_MEMORY, 2) end
     return s2
   end
 end
@@ -332,10 +335,6 @@ end
 return M, helpers
 "##;
 
-fn host(e: mlua::Error) -> Error {
-    Error::Host(e.to_string())
-}
-
 fn shared(lua: &Lua) -> Rc<Shared> {
     if let Some(shared) = lua.app_data_ref::<Rc<Shared>>() {
         return shared.clone();
@@ -361,17 +360,36 @@ fn entry(lua: &Lua, body: impl FnOnce() -> Result<Vec<Value>>) -> mlua::Result<M
             values.extend(results);
         }
         Ok(Err(error)) => {
+            let text = error.to_string();
+            if text.ends_with("not enough memory") {
+                // What the failed search left is garbage now; without this, raising the message
+                // at the caller's position could run out of memory again (Lua 5.1 and LuaJIT
+                // have no emergency collection).
+                let _ = lua.gc_collect();
+            }
             values.push(Value::Boolean(false));
-            values.push(Value::String(lua.create_string(error.to_string())?));
+            values.push(message(lua, &text));
         }
         Err(_) => {
             values.push(Value::Boolean(false));
-            values.push(Value::String(
-                lua.create_string("golog: internal error: a Rust panic was caught")?,
+            values.push(message(
+                lua,
+                "golog: internal error: a Rust panic was caught",
             ));
         }
     }
     Ok(MultiValue::from_vec(values))
+}
+
+/// An error message as a Lua string. When Lua has no memory left to make it (a search that
+/// ran out of memory leaves its half-built tables behind, and Lua 5.1 and LuaJIT have no
+/// emergency collection), after a full collection; failing that, `nil`, which the wrappers
+/// raise as their preloaded `golog: not enough memory`.
+fn message(lua: &Lua, text: &str) -> Value {
+    let make = || lua.create_string(text).map(Value::String);
+    make()
+        .or_else(|_| lua.gc_collect().and_then(|()| make()))
+        .unwrap_or(Value::Nil)
 }
 
 fn table_or_nil(v: &Value, n: usize, fname: &str) -> Result<()> {
@@ -754,6 +772,7 @@ type Impl = fn(&Lua, &MultiValue) -> Result<Vec<Value>>;
 /// Builds the module table, sets `package.loaded.golog` and the paper's globals (SPEC §1,
 /// §15 rule 31), and returns the module.
 pub fn register(lua: &Lua) -> mlua::Result<Table> {
+    crate::protected::install(lua)?;
     let raw = lua.create_table()?;
     let functions: [(&str, Impl); 4] = [
         ("Do", do_impl),

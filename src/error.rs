@@ -27,7 +27,9 @@ pub enum Error {
     DepthExceeded { path: String, limit: u64 },
     /// `Do`, `solutions` or an iterator was called while an axiom runs (SPEC §15 rule 23).
     InsideAxiom,
-    /// The host failed underneath us (out of memory, a broken metamethod in `env`).
+    /// Lua ran out of memory (its allocator failed, or a memory limit was reached).
+    OutOfMemory,
+    /// The host failed underneath us (a broken metamethod in `env`, a state gone).
     Host(String),
 }
 
@@ -55,6 +57,7 @@ impl fmt::Display for Error {
                 write!(f, "golog: {path}: max_depth ({limit}) exceeded")
             }
             Error::InsideAxiom => write!(f, "golog: Do called from inside an axiom"),
+            Error::OutOfMemory => write!(f, "golog: not enough memory"),
             Error::Host(message) => write!(f, "golog: internal error: {message}"),
         }
     }

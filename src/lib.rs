@@ -4,7 +4,8 @@
 //! table format (`SPEC.md`). Out: the module table of SPEC §1 (`Do`, `solutions`, `holds`,
 //! `has_fval`, `Set`, `Retract`, `Member`, `version`, `backend = "native"`). Invariant: the
 //! pipeline reads tables → [`lower`] → [`ast`]/[`domain`] → [`eval`] over [`situation`] and
-//! [`fluent`]; only `lower`, `lua_host`, `raw_lua`, `api` and `embed` name mlua types (see ARCHITECTURE.md).
+//! [`fluent`]; only `lower`, `lowering_cache`, `lua_host`, `raw_lua`, `protected`, `api` and
+//! `embed` name mlua types (see ARCHITECTURE.md).
 
 pub mod api;
 pub mod ast;
@@ -17,6 +18,7 @@ pub mod formula;
 pub mod lower;
 pub mod lowering_cache;
 pub mod lua_host;
+pub mod protected;
 pub mod raw_lua;
 pub mod read_log;
 pub mod situation;

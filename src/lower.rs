@@ -18,6 +18,7 @@ use mlua::{Lua, Table, Value};
 use crate::ast::{CmpOp, Cond, Formula, FormulaId, Operand, Program, Slot, Stmt, StmtId};
 use crate::domain::{Action, AxiomId, Domain, Fluent, Initially, Named, Proc};
 use crate::error::{Error, Result};
+use crate::lua_host::host_error as host;
 use crate::read_log::{self, Key, Read};
 use crate::term::{Interner, StrId, Term};
 
@@ -30,10 +31,6 @@ const FORMULA_KEYWORDS: [&str; 12] = [
     "and", "or", "not", "implies", "some", "all", "=", "~=", "<", "<=", ">", ">=",
 ];
 const RESERVED_FIELDS: [&str; 3] = ["name", "arity", "initially"];
-
-fn host(e: mlua::Error) -> Error {
-    Error::Host(e.to_string())
-}
 
 /// Lua's `type(v)`, with NaN told apart (as the reference's messages do).
 pub fn describe(v: &Value) -> &'static str {

@@ -22,18 +22,14 @@ use mlua::{Function, Lua, Table, Value};
 
 use crate::ast::{Program, StmtId};
 use crate::domain::{Domain, Initially};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::lower::initial_value;
-use crate::lua_host::Helpers;
+use crate::lua_host::{host_error as host, Helpers};
 use crate::read_log::{Key, Read};
 use crate::term::Interner;
 
 /// How many lowerings are kept (per Lua state).
 pub const CAPACITY: usize = 4;
-
-fn host(e: mlua::Error) -> Error {
-    Error::Host(e.to_string())
-}
 
 /// A lowering: what `Do` needs besides `s` and `opts`.
 #[derive(Clone)]

@@ -23,8 +23,12 @@ use crate::situation::NodeId;
 use crate::term::{Interner, Term, Tuple};
 use crate::world::{Host, World};
 
-fn host_error(e: mlua::Error) -> Error {
-    Error::Host(e.to_string())
+/// An mlua error as ours: running out of memory says so; anything else is the host's failure.
+pub fn host_error(e: mlua::Error) -> Error {
+    match e {
+        mlua::Error::MemoryError(_) => Error::OutOfMemory,
+        e => Error::Host(e.to_string()),
+    }
 }
 
 /// One search, host and world, while it runs (for `holds`/`has_fval` inside its axioms).

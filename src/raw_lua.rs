@@ -30,9 +30,10 @@
 
 use std::os::raw::c_int;
 
-use mlua::{ffi, Lua, Table};
+use mlua::{ffi, Lua, Table, Value};
 
 use crate::domain::{Domain, Named};
+use crate::protected::protected;
 use crate::term::{Interner, StrId, Term, Tuple};
 
 /// What is wrong with a value: `code` as the Lua `flatten` helper gave it (`"tuple"`: the
@@ -389,13 +390,13 @@ unsafe fn push_terms_table(state: *mut ffi::lua_State, terms: &[Term], interner:
 /// `prev`), built raw, with the addresses [`flatten`] checks a returned value against.
 pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Result<(Table, Ours)> {
     let mut addresses = Vec::with_capacity(tuples.len());
-    // SAFETY: exec_raw runs the closure in protected mode, so running out of memory while a
+    // SAFETY: `protected` runs the closure under lua_pcall, so running out of memory while a
     // table or string is made unwinds (longjmp) to its pcall, not past a Rust frame with a
     // destructor: the closure owns nothing, and `addresses` has room for every push (no
     // allocation inside). Three stack slots are made sure of (the list, a tuple, a term);
     // the list is left on the stack as the result. Indices are within the lengths given.
     let list = unsafe {
-        lua.exec_raw::<Table>((), |state| {
+        protected(lua, None, |state| {
             ffi::luaL_checkstack(state, 3, std::ptr::null());
             ffi::lua_createtable(state, size_hint(tuples.len()), 0);
             for (i, tuple) in tuples.iter().enumerate() {
@@ -404,6 +405,11 @@ pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Resul
                 ffi::lua_rawseti(state, -2, (i + 1) as ffi::lua_Integer);
             }
         })?
+    };
+    let Value::Table(list) = list else {
+        return Err(mlua::Error::runtime(
+            "golog: internal error: new_list made no table",
+        ));
     };
     let list_address = list.to_pointer() as usize;
     Ok((
@@ -428,12 +434,12 @@ pub fn move_situation(
     terms: &[Term],
     interner: &Interner,
 ) -> mlua::Result<()> {
-    // SAFETY: exec_raw runs the closure in protected mode with the table at index 1, so
+    // SAFETY: `protected` runs the closure under lua_pcall with the table at index 1, so
     // running out of memory while a table or string is made unwinds (longjmp) to its pcall,
     // not past a Rust frame with a destructor: the closure owns nothing. Three stack slots
     // are made sure of (an entry, its arguments, a term); nothing is left on the stack.
     unsafe {
-        lua.exec_raw::<()>(table, |state| {
+        protected(lua, Some(table), |state| {
             ffi::luaL_checkstack(state, 3, std::ptr::null());
             for i in (keep + 1..=len).rev() {
                 ffi::lua_pushnil(state);
@@ -451,8 +457,9 @@ pub fn move_situation(
                 ffi::lua_rawseti(state, 1, (keep + k + 1) as ffi::lua_Integer);
             }
             ffi::lua_settop(state, 0);
-        })
+        })?;
     }
+    Ok(())
 }
 
 /// `Retract`'s loop for a non-table `x` (SPEC §10, §15 rule 30), as a Lua C function of

@@ -1,0 +1,130 @@
+//! Running a raw C-API job in protected mode, cheaply on every host.
+//!
+//! The loops of `raw_lua` that make tables (`new_list`, `move_situation`) can run out of
+//! memory, which raises a Lua error (a `longjmp`, or LuaJIT's unwinder): they must run under
+//! `lua_pcall`. mlua's `Lua::exec_raw` does that, but on Lua 5.1 and LuaJIT loaded as a
+//! module it first makes its two C functions in a `lua_cpcall` of their own and stores them
+//! in the registry, at every call: about 2 200 instructions, against some hundreds for a
+//! whole `has_fval` result list of a few tuples (benches/README.md, "Where the time goes").
+//! Here one C function, [`run_job`], runs every job: Lua 5.4 pushes it as a light C function;
+//! on Lua 5.1 and LuaJIT it is made once per Lua state ([`install`], from `api::register`)
+//! and kept in the registry under the address of a static, and each job fetches it with a
+//! raw read, which allocates nothing and so cannot raise.
+//!
+//! In: a job (a closure over the raw stack) and at most one table argument. Out: the value
+//! the job left on top of the stack, or the error it raised. Invariant: a job owns nothing
+//! with a destructor (only references), so a `longjmp` out of it skips no drop; the stack is
+//! restored to what it was on every path.
+
+use std::ffi::c_void;
+use std::os::raw::c_int;
+
+use mlua::{ffi, Lua, Table, Value};
+
+/// The registry key of [`run_job`]: the address of this static (unique per process, so per
+/// Lua state in that state's registry).
+static RUN_JOB_KEY: u8 = 0;
+
+fn run_job_key() -> *const c_void {
+    std::ptr::addr_of!(RUN_JOB_KEY).cast()
+}
+
+type Job<'a> = &'a mut dyn FnMut(*mut ffi::lua_State);
+
+/// The C function every protected job runs in: its first argument is a light userdata
+/// pointing at the [`Job`]; the other arguments are left at indices 1.. for the job.
+///
+/// # Safety
+/// Called only by [`protected`]'s `lua_pcall`, with a pointer to a live `Job` first.
+unsafe extern "C-unwind" fn run_job(state: *mut ffi::lua_State) -> c_int {
+    let job = ffi::lua_touserdata(state, 1) as *mut Job;
+    ffi::lua_remove(state, 1);
+    (*job)(state);
+    ffi::lua_gettop(state)
+}
+
+/// Makes [`run_job`] and keeps it in the registry (for Lua 5.1 and LuaJIT, see
+/// [`push_run_job`]); called once per Lua state.
+pub fn install(lua: &Lua) -> mlua::Result<()> {
+    // SAFETY: run_job obeys the C-function protocol (above). exec_raw runs the closure in
+    // protected mode with the function at index 1; lua_rawsetp pops it (on Lua 5.1 it may
+    // allocate the registry slot, hence the protection).
+    unsafe {
+        let function = lua.create_c_function(run_job)?;
+        lua.exec_raw::<()>(function, |state| {
+            ffi::lua_rawsetp(state, ffi::LUA_REGISTRYINDEX, run_job_key());
+        })
+    }
+}
+
+/// Pushes [`run_job`]; false when it is not there (then what was pushed is not a function).
+/// Lua 5.4 pushes a light C function, which allocates nothing; on Lua 5.1 and LuaJIT pushing
+/// a C function makes a closure, which may raise, so the one [`install`] made is read from the
+/// registry with a raw read of a light-userdata key (no allocation, metamethod or error).
+///
+/// # Safety
+/// `state` is a valid Lua state with a free stack slot.
+unsafe fn push_run_job(state: *mut ffi::lua_State) -> bool {
+    if cfg!(feature = "lua54") {
+        ffi::lua_pushcfunction(state, run_job);
+        true
+    } else {
+        ffi::lua_rawgetp(state, ffi::LUA_REGISTRYINDEX, run_job_key()) == ffi::LUA_TFUNCTION
+    }
+}
+
+/// Runs `job` under `lua_pcall` on the current thread's stack, with `arg` (if any) at index 1,
+/// and returns the value it leaves on top (`Nil` when it leaves none).
+///
+/// # Safety
+/// `job` must own nothing with a destructor (a Lua error unwinds out of it without running
+/// drops) and may use the stack only from index 1 up, with the room it makes sure of itself.
+pub unsafe fn protected(
+    lua: &Lua,
+    arg: Option<&Table>,
+    mut job: impl FnMut(*mut ffi::lua_State),
+) -> mlua::Result<Value> {
+    lua.exec_raw_lua(|raw| {
+        let state = raw.state();
+        let top = ffi::lua_gettop(state);
+        if ffi::lua_checkstack(state, 3) == 0 {
+            return Err(mlua::Error::StackError);
+        }
+        if !push_run_job(state) {
+            ffi::lua_settop(state, top);
+            return Err(mlua::Error::runtime(
+                "golog: internal error: the protected-call function is missing",
+            ));
+        }
+        let mut job: Job = &mut job;
+        ffi::lua_pushlightuserdata(state, (&mut job as *mut Job).cast());
+        let mut nargs = 1;
+        if let Some(table) = arg {
+            if let Err(e) = raw.push(table) {
+                ffi::lua_settop(state, top);
+                return Err(e);
+            }
+            nargs = 2;
+        }
+        let status = ffi::lua_pcall(state, nargs, 1, 0);
+        if status != ffi::LUA_OK {
+            let mut len = 0usize;
+            let text = ffi::lua_tolstring(state, -1, &mut len);
+            let message = if text.is_null() {
+                "a Lua error".to_string()
+            } else {
+                String::from_utf8_lossy(std::slice::from_raw_parts(text.cast::<u8>(), len))
+                    .into_owned()
+            };
+            ffi::lua_settop(state, top);
+            return Err(if status == ffi::LUA_ERRMEM {
+                mlua::Error::MemoryError(message)
+            } else {
+                mlua::Error::runtime(message)
+            });
+        }
+        let value = raw.pop::<Value>();
+        ffi::lua_settop(state, top);
+        value
+    })
+}

@@ -1,0 +1,110 @@
+//! Running out of Lua memory while the native backend builds tables for a search (a
+//! `has_fval` result list, an effect axiom's `prev`, a situation table): a `golog: ...`
+//! error from `Do`, never a crash, and the Lua state stays usable (SPEC §11). The tables are
+//! built under the backend's own protected call (`src/protected.rs`); mlua's memory limit
+//! makes the allocation inside it fail.
+
+mod native_common;
+
+use mlua::{Function, Lua, Result, Value};
+
+/// A domain whose fluent `big` holds `F` tuples (a table-valued `initially`, which makes no
+/// table when it is read); `look`'s Poss reads all of them with
+/// `has_fval`, `grow`'s effect axiom gets them all as `prev`, and `step` makes a long
+/// situation (one `{name, args}` table per action in the table handed to `Poss`).
+const DOMAIN: &str = r#"
+require "golog"
+F = 20000
+D_fluents = Set{"big"}
+D_act = Set{"look", "grow", "step"}
+D_proc = Set{}
+big = {name = "big", arity = 1, initially = {}}
+for i = 1, F do big.initially[i] = {i} end
+function big.grow(prev) prev[#prev + 1] = {#prev + 1}; return prev end
+look = {name = "look", Poss = function(s) return #has_fval({"big", {nil}}, s) == F end}
+grow = {name = "grow", Poss = function() return true end}
+step = {name = "step", Poss = function(s) return #s >= 0 end}
+"#;
+
+/// Runs `program` under a memory limit `margin` bytes above what the state uses now and
+/// returns `Do`'s error message; then lifts the limit and checks that the same call
+/// succeeds, returning `true` (so the state was left usable).
+fn fails_within(lua: &Lua, program: &str, margin: usize) -> Result<String> {
+    lua.load(format!("program = {program}")).exec()?;
+    // Warm up: lower once and let the initial value be read, without a limit.
+    let ok: bool = lua.load("return (pcall(Do, program, {}))").eval()?;
+    assert!(ok, "{program}: runs without a memory limit");
+    // Only the call runs under the limit: the function and its result are made outside.
+    let attempt: Function = lua
+        .load("return function() return pcall(Do, program, {}) end")
+        .eval()?;
+    lua.gc_collect()?;
+    lua.gc_collect()?;
+    lua.set_memory_limit(lua.used_memory() + margin)?;
+    let result = attempt.call::<(bool, Value)>(());
+    lua.set_memory_limit(0)?;
+    let (ok, error) = result?;
+    assert!(!ok, "{program}: Do succeeded within {margin} more bytes");
+    let message = match error {
+        Value::String(s) => s.to_string_lossy(),
+        other => format!("{other:?}"),
+    };
+    let again: bool = lua
+        .load("local s = Do(program, {}) return type(s) == 'table'")
+        .eval()?;
+    assert!(again, "{program}: Do works again after the limit is lifted");
+    Ok(message)
+}
+
+fn check_message(what: &str, message: &str) {
+    assert!(
+        message.contains("golog: "),
+        "{what}: the error names golog: {message}"
+    );
+    assert!(
+        message.contains("golog: not enough memory"),
+        "{what}: the error says memory ran out: {message}"
+    );
+    assert!(
+        !message.contains("internal error"),
+        "{what}: running out of memory is not an internal error: {message}"
+    );
+}
+
+#[test]
+fn a_has_fval_result_list_that_does_not_fit_is_an_error() -> Result<()> {
+    let lua = native_common::lua()?;
+    lua.load(DOMAIN).exec()?;
+    // 20 000 tuples take far more than 64 KiB.
+    let message = fails_within(&lua, r#"{{"look"}}"#, 64 * 1024)?;
+    check_message("has_fval", &message);
+    Ok(())
+}
+
+#[test]
+fn an_effect_axioms_prev_that_does_not_fit_is_an_error() -> Result<()> {
+    let lua = native_common::lua()?;
+    lua.load(DOMAIN).exec()?;
+    // The test after `grow` needs `big` there: the effect axiom is called with a new `prev`
+    // of 20 000 new tuples (outside any Poss, so the error has no axiom prefix).
+    let message = fails_within(&lua, r#"{{"grow"}, {"?", {"big", {20001}}}}"#, 64 * 1024)?;
+    assert!(
+        !message.contains("Poss"),
+        "the error comes from the effect's prev, outside Poss: {message}"
+    );
+    check_message("prev", &message);
+    Ok(())
+}
+
+#[test]
+fn a_situation_table_that_does_not_fit_is_an_error() -> Result<()> {
+    let lua = native_common::lua()?;
+    lua.load(DOMAIN).exec()?;
+    // 3000 steps, each Poss sees the situation: 3000 {name, args} pairs in the table of the
+    // last call, and `s2` as long.
+    let program =
+        r#"(function() local p = {} for i = 1, 3000 do p[i] = {"step"} end return p end)()"#;
+    let message = fails_within(&lua, program, 16 * 1024)?;
+    check_message("situation", &message);
+    Ok(())
+}
