@@ -352,13 +352,28 @@ fn arg(args: &MultiValue, i: usize) -> Value {
 /// call `holds`/`has_fval` which call axioms again, each level through here, so each level
 /// makes sure of its stack first (`with_stack`, as the lowering does).
 fn entry(lua: &Lua, body: impl FnOnce() -> Result<Vec<Value>>) -> mlua::Result<MultiValue> {
-    let outcome = with_stack(|| catch_unwind(AssertUnwindSafe(body)));
-    let mut values = Vec::new();
-    match outcome {
-        Ok(Ok(results)) => {
-            values.push(Value::Boolean(true));
-            values.extend(results);
-        }
+    let mut values = vec![Value::Boolean(true)];
+    match run(lua, body) {
+        Ok(results) => values.extend(results),
+        Err(message) => values = vec![Value::Boolean(false), message],
+    }
+    Ok(MultiValue::from_vec(values))
+}
+
+/// [`entry`] for a helper with one result (`holds`, `has_fval`, called from axioms over and
+/// over): `true, result` or `false, message`, with no list made for either.
+fn entry_one(lua: &Lua, body: impl FnOnce() -> Result<Value>) -> mlua::Result<(bool, Value)> {
+    Ok(match run(lua, body) {
+        Ok(result) => (true, result),
+        Err(message) => (false, message),
+    })
+}
+
+/// Runs `body` with room on the stack and no panic escaping: its result, or the message of
+/// its error (or of a caught panic) as a Lua value.
+fn run<T>(lua: &Lua, body: impl FnOnce() -> Result<T>) -> std::result::Result<T, Value> {
+    match with_stack(|| catch_unwind(AssertUnwindSafe(body))) {
+        Ok(Ok(result)) => Ok(result),
         Ok(Err(error)) => {
             let text = error.to_string();
             if text.ends_with("not enough memory") {
@@ -367,18 +382,13 @@ fn entry(lua: &Lua, body: impl FnOnce() -> Result<Vec<Value>>) -> mlua::Result<M
                 // have no emergency collection).
                 let _ = lua.gc_collect();
             }
-            values.push(Value::Boolean(false));
-            values.push(message(lua, &text));
+            Err(message(lua, &text))
         }
-        Err(_) => {
-            values.push(Value::Boolean(false));
-            values.push(message(
-                lua,
-                "golog: internal error: a Rust panic was caught",
-            ));
-        }
+        Err(_) => Err(message(
+            lua,
+            "golog: internal error: a Rust panic was caught",
+        )),
     }
-    Ok(MultiValue::from_vec(values))
 }
 
 /// An error message as a Lua string. When Lua has no memory left to make it (a search that
@@ -609,17 +619,15 @@ fn fresh(lua: &Lua, env: Table) -> Result<Fresh> {
     })
 }
 
-fn holds_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
-    let f = arg(args, 0);
+fn holds_impl(lua: &Lua, (f, s, opts): (Value, Value, Value)) -> Result<Value> {
     if f.is_nil() {
         return Err(Error::Argument(
             "bad argument #1 to 'holds' (formula expected, got nil)".into(),
         ));
     }
-    let s = arg(args, 1);
     table_or_nil(&s, 2, "holds")?;
     let shared = shared(lua);
-    let env = helper_env(&arg(args, 2), "holds", default_env(lua, &shared))?;
+    let env = helper_env(&opts, "holds", default_env(lua, &shared))?;
     if let Value::Table(t) = &s {
         if let Some((active, node)) = shared.recognize(t) {
             let world = &active.world;
@@ -634,12 +642,12 @@ fn holds_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
                 world,
                 host: &*active.host,
             };
-            return Ok(vec![Value::Boolean(check(
+            return Ok(Value::Boolean(check(
                 formula,
                 node,
                 &vec![None; frame],
                 ctx,
-            )?)]);
+            )?));
         }
     }
     in_fresh_world(
@@ -654,18 +662,18 @@ fn holds_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
                 world,
                 host,
             };
-            Ok(vec![Value::Boolean(check(
+            Ok(Value::Boolean(check(
                 formula,
                 node,
                 &vec![None; frame],
                 ctx,
-            )?)])
+            )?))
         },
     )
 }
 
-fn has_fval_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
-    let atom = match arg(args, 0) {
+fn has_fval_impl(lua: &Lua, (atom, s, opts): (Value, Value, Value)) -> Result<Value> {
+    let atom = match atom {
         Value::Table(t) => t,
         other => {
             return Err(Error::Argument(format!(
@@ -674,10 +682,9 @@ fn has_fval_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
             )))
         }
     };
-    let s = arg(args, 1);
     table_or_nil(&s, 2, "has_fval")?;
     let shared = shared(lua);
-    let env = helper_env(&arg(args, 2), "has_fval", default_env(lua, &shared))?;
+    let env = helper_env(&opts, "has_fval", default_env(lua, &shared))?;
     if let Value::Table(t) = &s {
         if let Some((active, node)) = shared.recognize(t) {
             let world = &active.world;
@@ -742,12 +749,12 @@ fn answer(
     host: &LuaHost,
     node: NodeId,
     query: (u32, Vec<Option<Term>>),
-) -> Result<Vec<Value>> {
+) -> Result<Value> {
     let (fluent, args) = query;
     if let Some(tuple) = args.iter().copied().collect::<Option<Vec<Term>>>() {
-        return Ok(vec![Value::Boolean(
+        return Ok(Value::Boolean(
             world.fluents.contains(world, host, fluent, node, &tuple)?,
-        )]);
+        ));
     }
     let tuples = world.fluents.tuples(world, host, fluent, node)?;
     let matching: Vec<_> = tuples
@@ -759,30 +766,35 @@ fn answer(
         })
         .collect();
     if matching.is_empty() {
-        return Ok(vec![Value::Boolean(false)]);
+        return Ok(Value::Boolean(false));
     }
     // A new list of new tuple tables (SPEC §10), built raw.
     let (list, _) =
         crate::raw_lua::new_list(lua, &matching, &world.interner.borrow()).map_err(self::host)?;
-    Ok(vec![Value::Table(list)])
+    Ok(Value::Table(list))
 }
 
 type Impl = fn(&Lua, &MultiValue) -> Result<Vec<Value>>;
+type HelperImpl = fn(&Lua, (Value, Value, Value)) -> Result<Value>;
 
 /// Builds the module table, sets `package.loaded.golog` and the paper's globals (SPEC §1,
 /// §15 rule 31), and returns the module.
 pub fn register(lua: &Lua) -> mlua::Result<Table> {
     crate::protected::install(lua)?;
     let raw = lua.create_table()?;
-    let functions: [(&str, Impl); 4] = [
-        ("Do", do_impl),
-        ("solutions", solutions_impl),
-        ("holds", holds_impl),
-        ("has_fval", has_fval_impl),
-    ];
-    for (name, implementation) in functions {
+    let searches: [(&str, Impl); 2] = [("Do", do_impl), ("solutions", solutions_impl)];
+    for (name, implementation) in searches {
         let function = lua.create_function(move |lua, args: MultiValue| {
             entry(lua, || implementation(lua, &args))
+        })?;
+        raw.raw_set(name, function)?;
+    }
+    // The helpers take their three arguments as such (a missing one is nil, extra ones are
+    // ignored): no list is made for the arguments or the results of a call.
+    let helpers: [(&str, HelperImpl); 2] = [("holds", holds_impl), ("has_fval", has_fval_impl)];
+    for (name, implementation) in helpers {
+        let function = lua.create_function(move |lua, args: (Value, Value, Value)| {
+            entry_one(lua, || implementation(lua, args))
         })?;
         raw.raw_set(name, function)?;
     }

@@ -8,11 +8,19 @@
 //! the call it was handed to runs (rule 22), so nested calls take another one. Invariant:
 //! the number of live mlua handles held here is a small constant plus the pool, whatever the
 //! search does; every axiom call marks itself in [`Shared`] (so `Do` inside it is refused).
+//!
+//! An axiom call pushes its function, arguments and situation table on the Lua stack itself
+//! and calls the `invoke` helper with `lua_pcall` (the one `unsafe` block here, see
+//! [`LuaHost::call`]): through mlua's `Function::call` each of them took a handle made and
+//! dropped per call, and a list of them, about 5 % of the instructions of a search whose
+//! work is small `Poss` calls (queens(8), the paper's `Do`; `benches/instructions.sh`).
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
-use mlua::{Function, Lua, MultiValue, Table, Value, WeakLua};
+use std::os::raw::c_int;
+
+use mlua::{ffi, Function, Lua, LuaString, Table, Value, WeakLua};
 
 use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
@@ -142,6 +150,52 @@ pub struct LuaHost {
 struct KeptValue {
     list: Table,
     ours: raw_lua::Ours,
+}
+
+/// What an axiom call is to give back: whether its result is truthy (`Poss`), or the result.
+#[derive(Clone, Copy)]
+enum Want {
+    Truth,
+    Value,
+}
+
+/// One axiom call: the axiom, its term arguments, then `prev` (effect axioms) and the node
+/// whose situation table comes last (when the axiom can see it).
+struct Call<'a> {
+    axiom: AxiomId,
+    args: &'a [Term],
+    prev: Option<&'a Value>,
+    node: Option<NodeId>,
+    want: Want,
+}
+
+/// An axiom call's answer, as [`Want`] asked.
+enum Got {
+    Truth(bool),
+    Value(Value),
+}
+
+impl Got {
+    fn into_value(self) -> Value {
+        match self {
+            Got::Truth(b) => Value::Boolean(b),
+            Got::Value(v) => v,
+        }
+    }
+}
+
+/// The string at `index` as Rust text (what `invoke` gives back on an error), or a
+/// description when it is not a string (a failed `lua_pcall` of `invoke` itself).
+///
+/// # Safety
+/// `state` is a valid Lua state and `index` a valid stack index in it.
+unsafe fn string_at(state: *mut ffi::lua_State, index: c_int) -> String {
+    if ffi::lua_type(state, index) != ffi::LUA_TSTRING {
+        return "an error that is not a string".to_string();
+    }
+    let mut len = 0usize;
+    let bytes = ffi::lua_tolstring(state, index, &mut len) as *const u8;
+    String::from_utf8_lossy(std::slice::from_raw_parts(bytes, len)).into_owned()
 }
 
 /// Releases a pinned situation table and the axiom mark when a call ends.
@@ -367,13 +421,9 @@ impl LuaHost {
     }
 
     /// Marks an axiom call as running until the guard drops: the axiom depth, the env its
-    /// helpers default to, and the situation table of `node` (pinned), which it returns.
-    fn begin_call(
-        &self,
-        lua: &Lua,
-        world: &World,
-        node: Option<NodeId>,
-    ) -> Result<(CallGuard<'_>, Value)> {
+    /// helpers default to, and the situation table of `node` (pinned), whose index in the
+    /// pool it returns.
+    fn begin_call(&self, lua: &Lua, world: &World, node: Option<NodeId>) -> Result<CallGuard<'_>> {
         let sit = match node {
             Some(node) => Some(self.pin_situation(lua, world, node)?),
             None => None,
@@ -390,50 +440,139 @@ impl LuaHost {
             };
             envs.push(env);
         }
-        let table = match sit {
-            Some(i) => Value::Table(self.sits.borrow()[i].table.clone()),
-            None => Value::Nil,
-        };
-        Ok((CallGuard { host: self, sit }, table))
+        Ok(CallGuard { host: self, sit })
+    }
+
+    /// Makes sure the Lua strings of `args` can be pushed: those of the first [`MAX_CACHED`]
+    /// ids are cached (made now if missing); the others are made now and returned, in order.
+    fn strings_of(&self, lua: &Lua, world: &World, args: &[Term]) -> Result<Vec<LuaString>> {
+        let mut uncached = Vec::new();
+        for term in args {
+            let Term::Str(id) = *term else { continue };
+            let cached = matches!(self.strings.borrow().get(id.0 as usize), Some(Some(_)));
+            if cached {
+                continue;
+            }
+            if let Value::String(s) = self.value_of(lua, world, *term)? {
+                if id.0 as usize >= MAX_CACHED {
+                    uncached.push(s);
+                }
+            }
+        }
+        Ok(uncached)
+    }
+
+    /// Makes sure axiom `axiom` is in `axiom_fns` when its id is one that is cached.
+    fn cache_axiom(&self, axiom: AxiomId) -> Result<()> {
+        let index = axiom as usize;
+        if index >= MAX_CACHED || matches!(self.axiom_fns.borrow().get(index), Some(Some(_))) {
+            return Ok(());
+        }
+        self.axiom_function(axiom).map(drop)
     }
 
     /// Calls axiom `axiom` with the terms `args`, then `prev` (if any), then the situation
-    /// of `node` (if any, pinned for the call), through the pcall helper. Errors come back
-    /// prefixed with `origin`.
-    fn call(
-        &self,
-        world: &World,
-        axiom: AxiomId,
-        args: &[Term],
-        prev: Option<Value>,
-        node: Option<NodeId>,
-        origin: impl Fn() -> String,
-    ) -> Result<Value> {
+    /// of `node` (if any, pinned for the call), through the pcall helper, pushing them on
+    /// the stack directly (no handle is made for the function, the situation or the
+    /// arguments, and for `Want::Truth` none for the result). Errors come back prefixed with
+    /// `origin`.
+    fn call(&self, world: &World, call: Call<'_>, origin: impl Fn() -> String) -> Result<Got> {
+        let Call {
+            axiom,
+            args,
+            prev,
+            node,
+            want,
+        } = call;
         let lua = self.lua()?;
-        let mut values = Vec::with_capacity(args.len() + 3);
-        values.push(self.axiom_function(axiom)?);
-        for term in args {
-            values.push(self.value_of(&lua, world, *term)?);
-        }
-        values.extend(prev);
-        let (guard, sit) = self.begin_call(&lua, world, node)?;
-        if node.is_some() {
-            values.push(sit);
-        }
-        let result = self
-            .invoke
-            .call::<(bool, Value)>(MultiValue::from_vec(values));
+        self.cache_axiom(axiom)?;
+        let uncached = self.strings_of(&lua, world, args)?;
+        let guard = self.begin_call(&lua, world, node)?;
+        let outcome = lua.exec_raw_lua(|raw| {
+            // SAFETY: every push below is of a value that exists (a handle's value, moved
+            // from mlua's reference thread, or a number, boolean or nil), none allocates, and
+            // room for all of them is made first (lua_checkstack fails without raising), so
+            // nothing raises before lua_pcall, which catches everything after. The borrows
+            // of the caches end before Lua runs (an axiom may call back into this host). The
+            // stack is restored to `top` on every path.
+            unsafe {
+                let state = raw.state();
+                let top = ffi::lua_gettop(state);
+                let n_args =
+                    1 + args.len() + usize::from(prev.is_some()) + usize::from(guard.sit.is_some());
+                if ffi::lua_checkstack(state, (n_args + 2) as c_int) == 0 {
+                    return Err(mlua::Error::StackError);
+                }
+                let pushed = (|| -> mlua::Result<()> {
+                    raw.push(&self.invoke)?;
+                    match self.axiom_fns.borrow().get(axiom as usize) {
+                        Some(Some(f)) => raw.push_value(f)?,
+                        _ => ffi::lua_pushnil(state), // past MAX_CACHED: fetched raw below
+                    }
+                    if ffi::lua_type(state, -1) == ffi::LUA_TNIL {
+                        ffi::lua_settop(state, -2);
+                        raw.push(&self.axioms)?;
+                        ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
+                        ffi::lua_remove(state, -2);
+                    }
+                    let strings = self.strings.borrow();
+                    let mut uncached = uncached.iter();
+                    for term in args {
+                        match *term {
+                            Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
+                            Term::Int(i) => ffi::lua_pushinteger(state, i),
+                            Term::Num(x) => ffi::lua_pushnumber(state, x),
+                            Term::Str(id) => match strings.get(id.0 as usize) {
+                                Some(Some(s)) => raw.push(s)?,
+                                _ => match uncached.next() {
+                                    Some(s) => raw.push(s)?,
+                                    None => ffi::lua_pushnil(state), // cannot happen
+                                },
+                            },
+                        }
+                    }
+                    drop(strings);
+                    if let Some(prev) = prev {
+                        raw.push_value(prev)?;
+                    }
+                    if let Some(i) = guard.sit {
+                        match self.sits.borrow().get(i) {
+                            Some(sit) => raw.push(&sit.table)?,
+                            None => ffi::lua_pushnil(state),
+                        }
+                    }
+                    Ok(())
+                })();
+                if let Err(e) = pushed {
+                    ffi::lua_settop(state, top);
+                    return Err(e);
+                }
+                let status = ffi::lua_pcall(state, n_args as c_int, 2, 0);
+                let outcome = if status != ffi::LUA_OK || ffi::lua_toboolean(state, -2) == 0 {
+                    Err(string_at(state, -1))
+                } else if matches!(want, Want::Truth) {
+                    Ok(Got::Truth(ffi::lua_toboolean(state, -1) != 0))
+                } else {
+                    match raw.pop::<Value>() {
+                        Ok(value) => Ok(Got::Value(value)),
+                        Err(e) => {
+                            ffi::lua_settop(state, top);
+                            return Err(e);
+                        }
+                    }
+                };
+                ffi::lua_settop(state, top);
+                Ok(outcome)
+            }
+        });
         drop(guard);
-        let message = match result {
-            Ok((true, value)) => return Ok(value),
-            Ok((false, Value::String(message))) => message.to_string_lossy(),
-            Ok((false, other)) => format!("{other:?}"),
-            Err(e) => e.to_string(),
-        };
-        Err(Error::Axiom {
-            origin: origin(),
-            message,
-        })
+        match outcome.map_err(host_error)? {
+            Ok(got) => Ok(got),
+            Err(message) => Err(Error::Axiom {
+                origin: origin(),
+                message,
+            }),
+        }
     }
 
     fn show_args(world: &World, args: &[Term]) -> String {
@@ -468,8 +607,17 @@ impl Host for LuaHost {
         // A Poss declared without a parameter for s cannot see it: no table is moved.
         let sees_s = world.domain.sees(decl.poss, args.len() + 1);
         let node = sees_s.then_some(node);
-        let result = self.call(world, decl.poss, args, None, node, origin)?;
-        Ok(!matches!(result, Value::Nil | Value::Boolean(false)))
+        let call = Call {
+            axiom: decl.poss,
+            args,
+            prev: None,
+            node,
+            want: Want::Truth,
+        };
+        match self.call(world, call, origin)? {
+            Got::Truth(possible) => Ok(possible),
+            Got::Value(value) => Ok(!matches!(value, Value::Nil | Value::Boolean(false))),
+        }
     }
 
     fn initially(&self, world: &World, fluent: FluentId) -> Result<Vec<Tuple>> {
@@ -479,7 +627,14 @@ impl Host for LuaHost {
             Initially::Value(value) => value.clone(),
             Initially::Function(axiom) => {
                 let origin = || format!("{name}.initially()");
-                let value = self.call(world, *axiom, &[], None, None, origin)?;
+                let call = Call {
+                    axiom: *axiom,
+                    args: &[],
+                    prev: None,
+                    node: None,
+                    want: Want::Value,
+                };
+                let value = self.call(world, call, origin)?.into_value();
                 let where_ = format!("fluent {name}: value");
                 let lua = self.lua()?;
                 read_value(&lua, &value, decl.arity, &where_, &world.interner, &|_| {
@@ -534,14 +689,14 @@ impl Host for LuaHost {
                 raw_lua::new_list(&lua, prev, &world.interner.borrow()).map_err(host_error)?;
             (Value::Table(list), Some(ours))
         };
-        let value = self.call(
-            world,
+        let call = Call {
             axiom,
             args,
-            Some(prev_value),
-            sees_s.then_some(node),
-            origin,
-        )?;
+            prev: Some(&prev_value),
+            node: sees_s.then_some(node),
+            want: Want::Value,
+        };
+        let value = self.call(world, call, origin)?.into_value();
         let where_ = || {
             format!(
                 "fluent {}: value returned by {}",

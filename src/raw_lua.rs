@@ -19,7 +19,7 @@
 //! construction. The loops that allocate (`new_list`, `move_situation`) run in protected
 //! mode, in closures that own nothing a `longjmp` could skip the destructor of.
 //!
-//! Why `unsafe` here and nowhere else, measured (valgrind's instruction counts, stock Lua 5.4,
+//! Why `unsafe` here (and in `protected.rs` and `LuaHost::call`), measured (valgrind's instruction counts, stock Lua 5.4,
 //! `benches/profile.sh elevator 400 first`, `benches/instructions.sh`, and benches/README.md
 //! "Where the time goes"): an effect axiom of elevator(F) gets and returns lists of up to F
 //! tuples. Through mlua's safe API every element read costs a `Table::raw_get` (a stack
