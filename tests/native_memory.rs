@@ -6,7 +6,7 @@
 
 mod native_common;
 
-use mlua::{Function, Lua, Result, Value};
+use mlua::{Function, Result, Value};
 
 /// A domain whose fluent `big` holds `F` tuples (a table-valued `initially`, which makes no
 /// table when it is read); `look`'s Poss reads all of them with
@@ -26,10 +26,13 @@ grow = {name = "grow", Poss = function() return true end}
 step = {name = "step", Poss = function(s) return #s >= 0 end}
 "#;
 
-/// Runs `program` under a memory limit `margin` bytes above what the state uses now and
-/// returns `Do`'s error message; then lifts the limit and checks that the same call
-/// succeeds, returning `true` (so the state was left usable).
-fn fails_within(lua: &Lua, program: &str, margin: usize) -> Result<String> {
+/// In a new state with [`DOMAIN`], runs `program` under a memory limit `margin` bytes above
+/// what the state uses then and returns `Do`'s error message, checked by [`check_message`]
+/// (`what` names the case); then lifts the limit and checks that the same call succeeds (so
+/// the state was left usable).
+fn fails_within(what: &str, program: &str, margin: usize) -> Result<String> {
+    let lua = native_common::lua()?;
+    lua.load(DOMAIN).exec()?;
     lua.load(format!("program = {program}")).exec()?;
     // Warm up: lower once and let the initial value be read, without a limit.
     let ok: bool = lua.load("return (pcall(Do, program, {}))").eval()?;
@@ -53,6 +56,7 @@ fn fails_within(lua: &Lua, program: &str, margin: usize) -> Result<String> {
         .load("local s = Do(program, {}) return type(s) == 'table'")
         .eval()?;
     assert!(again, "{program}: Do works again after the limit is lifted");
+    check_message(what, &message);
     Ok(message)
 }
 
@@ -73,38 +77,33 @@ fn check_message(what: &str, message: &str) {
 
 #[test]
 fn a_has_fval_result_list_that_does_not_fit_is_an_error() -> Result<()> {
-    let lua = native_common::lua()?;
-    lua.load(DOMAIN).exec()?;
     // 20 000 tuples take far more than 64 KiB.
-    let message = fails_within(&lua, r#"{{"look"}}"#, 64 * 1024)?;
-    check_message("has_fval", &message);
+    let message = fails_within("has_fval", r#"{{"look"}}"#, 64 * 1024)?;
+    assert!(
+        message.contains("look.Poss()"),
+        "the error comes from inside Poss: {message}"
+    );
     Ok(())
 }
 
 #[test]
 fn an_effect_axioms_prev_that_does_not_fit_is_an_error() -> Result<()> {
-    let lua = native_common::lua()?;
-    lua.load(DOMAIN).exec()?;
     // The test after `grow` needs `big` there: the effect axiom is called with a new `prev`
     // of 20 000 new tuples (outside any Poss, so the error has no axiom prefix).
-    let message = fails_within(&lua, r#"{{"grow"}, {"?", {"big", {20001}}}}"#, 64 * 1024)?;
+    let message = fails_within("prev", r#"{{"grow"}, {"?", {"big", {20001}}}}"#, 64 * 1024)?;
     assert!(
         !message.contains("Poss"),
         "the error comes from the effect's prev, outside Poss: {message}"
     );
-    check_message("prev", &message);
     Ok(())
 }
 
 #[test]
 fn a_situation_table_that_does_not_fit_is_an_error() -> Result<()> {
-    let lua = native_common::lua()?;
-    lua.load(DOMAIN).exec()?;
     // 3000 steps, each Poss sees the situation: 3000 {name, args} pairs in the table of the
     // last call, and `s2` as long.
     let program =
         r#"(function() local p = {} for i = 1, 3000 do p[i] = {"step"} end return p end)()"#;
-    let message = fails_within(&lua, program, 16 * 1024)?;
-    check_message("situation", &message);
+    fails_within("situation", program, 16 * 1024)?;
     Ok(())
 }
