@@ -6,7 +6,7 @@
 //!
 //! Each fluent has one *cursor*: its value materialized at one node, as a doubly linked list
 //! of slots (the value's order) with a hash index (a ground atom is one lookup). Every node
-//! whose action has an effect on the fluent keeps an [`Edit`] against its parent's value:
+//! whose action has an effect on the fluent keeps an `Edit` against its parent's value:
 //! the slots it removed and the tuples it appended. Moving the cursor undoes edits up to the
 //! common ancestor and redoes them down to the target, so memory is the size of one value
 //! plus the size of the changes, and a run of n actions makes O(n) effect-axiom calls.

@@ -2,7 +2,7 @@
 //!
 //! SPEC §2 reads the sets and tables at every call, so a domain may change between calls; a
 //! robot's control loop calls `Do` with the same program and domain over and over. A call
-//! lowers with a [`read_log::Recording`] active; the reads it made (with what each saw) are
+//! lowers with a [`crate::read_log::Recording`] active; the reads it made (with what each saw) are
 //! kept as a flat Lua list, next to the lowered program and domain, under the program table
 //! and env of the call. The next call with the same program table and env replays the reads
 //! in one Lua function (`unchanged` in the helpers chunk of `api.rs`): when each read gives

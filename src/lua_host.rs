@@ -11,7 +11,7 @@
 //!
 //! An axiom call pushes its function, arguments and situation table on the Lua stack itself
 //! and calls the `invoke` helper with `lua_pcall` (the one `unsafe` block here, see
-//! [`LuaHost::call`]): through mlua's `Function::call` each of them took a handle made and
+//! `LuaHost::call`): through mlua's `Function::call` each of them took a handle made and
 //! dropped per call, and a list of them, about 5 % of the instructions of a search whose
 //! work is small `Poss` calls (queens(8), the paper's `Do`; `benches/instructions.sh`).
 

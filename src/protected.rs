@@ -6,7 +6,7 @@
 //! module it first makes its two C functions in a `lua_cpcall` of their own and stores them
 //! in the registry, at every call: about 2 200 instructions, against some hundreds for a
 //! whole `has_fval` result list of a few tuples (benches/README.md, "Where the time goes").
-//! Here one C function, [`run_job`], runs every job: Lua 5.4 pushes it as a light C function;
+//! Here one C function, `run_job`, runs every job: Lua 5.4 pushes it as a light C function;
 //! on Lua 5.1 and LuaJIT it is made once per Lua state ([`install`], from `api::register`)
 //! and kept in the registry under the address of a static, and each job fetches it with a
 //! raw read, which allocates nothing and so cannot raise.
@@ -21,7 +21,7 @@ use std::os::raw::c_int;
 
 use mlua::{ffi, Lua, Table, Value};
 
-/// The registry key of [`run_job`]: the address of this static (unique per process, so per
+/// The registry key of `run_job`: the address of this static (unique per process, so per
 /// Lua state in that state's registry).
 static RUN_JOB_KEY: u8 = 0;
 
@@ -32,7 +32,7 @@ fn run_job_key() -> *const c_void {
 type Job<'a> = &'a mut dyn FnMut(*mut ffi::lua_State);
 
 /// The C function every protected job runs in: its first argument is a light userdata
-/// pointing at the [`Job`]; the other arguments are left at indices 1.. for the job.
+/// pointing at the `Job`; the other arguments are left at indices 1.. for the job.
 ///
 /// # Safety
 /// Called only by [`protected`]'s `lua_pcall`, with a pointer to a live `Job` first.
@@ -43,8 +43,8 @@ unsafe extern "C-unwind" fn run_job(state: *mut ffi::lua_State) -> c_int {
     ffi::lua_gettop(state)
 }
 
-/// Makes [`run_job`] and keeps it in the registry (for Lua 5.1 and LuaJIT, see
-/// [`push_run_job`]); called once per Lua state.
+/// Makes `run_job` and keeps it in the registry (for Lua 5.1 and LuaJIT, see
+/// `push_run_job`); called once per Lua state.
 pub fn install(lua: &Lua) -> mlua::Result<()> {
     // SAFETY: run_job obeys the C-function protocol (above). exec_raw runs the closure in
     // protected mode with the function at index 1; lua_rawsetp pops it (on Lua 5.1 it may
@@ -57,7 +57,7 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
     }
 }
 
-/// Pushes [`run_job`]; false when it is not there (then what was pushed is not a function).
+/// Pushes `run_job`; false when it is not there (then what was pushed is not a function).
 /// Lua 5.4 pushes a light C function, which allocates nothing; on Lua 5.1 and LuaJIT pushing
 /// a C function makes a closure, which may raise, so the one [`install`] made is read from the
 /// registry with a raw read of a light-userdata key (no allocation, metamethod or error).
