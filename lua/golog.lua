@@ -75,6 +75,7 @@ local function message_of(e)
   if getmetatable(e) == GologError then return e.msg end
   local text = safe_tostring(e)
   if text:find("stack overflow", 1, true) then return "golog: host stack exhausted" end
+  if text:find("not enough memory", 1, true) then return "golog: not enough memory" end
   return "golog: internal error: " .. text
 end
 

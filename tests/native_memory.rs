@@ -1,12 +1,13 @@
 //! Running out of Lua memory while the native backend builds tables for a search (a
 //! `has_fval` result list, an effect axiom's `prev`, a situation table): a `golog: ...`
-//! error from `Do`, never a crash, and the Lua state stays usable (SPEC §11). The tables are
+//! error from `Do`, never a crash, and the Lua state stays usable (SPEC §11); the reference
+//! gives the same message. The tables are
 //! built under the backend's own protected call (`src/protected.rs`); mlua's memory limit
 //! makes the allocation inside it fail.
 
 mod native_common;
 
-use mlua::{Function, Result, Value};
+use mlua::{Function, Lua, Result, Table, Value};
 
 /// A domain whose fluent `big` holds `F` tuples (a table-valued `initially`, which makes no
 /// table when it is read); `look`'s Poss reads all of them with
@@ -14,7 +15,7 @@ use mlua::{Function, Result, Value};
 /// situation (one `{name, args}` table per action in the table handed to `Poss`).
 const DOMAIN: &str = r#"
 require "golog"
-F = 20000
+F = F or 20000
 D_fluents = Set{"big"}
 D_act = Set{"look", "grow", "step"}
 D_proc = Set{}
@@ -31,7 +32,11 @@ step = {name = "step", Poss = function(s) return #s >= 0 end}
 /// (`what` names the case); then lifts the limit and checks that the same call succeeds (so
 /// the state was left usable).
 fn fails_within(what: &str, program: &str, margin: usize) -> Result<String> {
-    let lua = native_common::lua()?;
+    fails_within_on(native_common::lua()?, what, program, margin)
+}
+
+/// [`fails_within`] in the state `lua`, whose `require "golog"` gives the backend to test.
+fn fails_within_on(lua: Lua, what: &str, program: &str, margin: usize) -> Result<String> {
     lua.load(DOMAIN).exec()?;
     lua.load(format!("program = {program}")).exec()?;
     // Warm up: lower once and let the initial value be read, without a limit.
@@ -105,5 +110,21 @@ fn a_situation_table_that_does_not_fit_is_an_error() -> Result<()> {
     let program =
         r#"(function() local p = {} for i = 1, 3000 do p[i] = {"step"} end return p end)()"#;
     fails_within("situation", program, 16 * 1024)?;
+    Ok(())
+}
+
+#[test]
+fn the_reference_says_not_enough_memory_too() -> Result<()> {
+    let lua = Lua::new();
+    let package: Table = lua.globals().get("package")?;
+    let path: String = package.get("path")?;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lua");
+    package.set("path", format!("{}/?.lua;{path}", dir.display()))?;
+    let backend: String = lua.load("return require('golog').backend").eval()?;
+    assert_eq!(backend, "reference");
+    // Fewer tuples: the reference checks a value for duplicates in O(F^2). 2000 tuples still
+    // take far more than 16 KiB.
+    lua.globals().set("F", 2000)?;
+    fails_within_on(lua, "reference", r#"{{"look"}}"#, 16 * 1024)?;
     Ok(())
 }
