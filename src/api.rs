@@ -352,11 +352,12 @@ fn arg(args: &MultiValue, i: usize) -> Value {
 /// call `holds`/`has_fval` which call axioms again, each level through here, so each level
 /// makes sure of its stack first (`with_stack`, as the lowering does).
 fn entry(lua: &Lua, body: impl FnOnce() -> Result<Vec<Value>>) -> mlua::Result<MultiValue> {
-    let mut values = vec![Value::Boolean(true)];
-    match run(lua, body) {
-        Ok(results) => values.extend(results),
-        Err(message) => values = vec![Value::Boolean(false), message],
-    }
+    let values = match run(lua, body) {
+        Ok(results) => std::iter::once(Value::Boolean(true))
+            .chain(results)
+            .collect(),
+        Err(message) => vec![Value::Boolean(false), message],
+    };
     Ok(MultiValue::from_vec(values))
 }
 

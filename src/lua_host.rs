@@ -16,9 +16,8 @@
 //! work is small `Poss` calls (queens(8), the paper's `Do`; `benches/instructions.sh`).
 
 use std::cell::{Cell, RefCell};
-use std::rc::Rc;
-
 use std::os::raw::c_int;
+use std::rc::Rc;
 
 use mlua::{ffi, Function, Lua, LuaString, Table, Value, WeakLua};
 
@@ -26,6 +25,7 @@ use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
 use crate::error::{Error, Result};
 use crate::lower::describe;
+use crate::protected::string_at;
 use crate::raw_lua;
 use crate::situation::NodeId;
 use crate::term::{Interner, Term, Tuple};
@@ -182,20 +182,6 @@ impl Got {
             Got::Value(v) => v,
         }
     }
-}
-
-/// The string at `index` as Rust text (what `invoke` gives back on an error), or a
-/// description when it is not a string (a failed `lua_pcall` of `invoke` itself).
-///
-/// # Safety
-/// `state` is a valid Lua state and `index` a valid stack index in it.
-unsafe fn string_at(state: *mut ffi::lua_State, index: c_int) -> String {
-    if ffi::lua_type(state, index) != ffi::LUA_TSTRING {
-        return "an error that is not a string".to_string();
-    }
-    let mut len = 0usize;
-    let bytes = ffi::lua_tolstring(state, index, &mut len) as *const u8;
-    String::from_utf8_lossy(std::slice::from_raw_parts(bytes, len)).into_owned()
 }
 
 /// Releases a pinned situation table and the axiom mark when a call ends.
@@ -507,13 +493,12 @@ impl LuaHost {
                     raw.push(&self.invoke)?;
                     match self.axiom_fns.borrow().get(axiom as usize) {
                         Some(Some(f)) => raw.push_value(f)?,
-                        _ => ffi::lua_pushnil(state), // past MAX_CACHED: fetched raw below
-                    }
-                    if ffi::lua_type(state, -1) == ffi::LUA_TNIL {
-                        ffi::lua_settop(state, -2);
-                        raw.push(&self.axioms)?;
-                        ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
-                        ffi::lua_remove(state, -2);
+                        _ => {
+                            // Past MAX_CACHED: read from the axiom table, raw.
+                            raw.push(&self.axioms)?;
+                            ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
+                            ffi::lua_remove(state, -2);
+                        }
                     }
                     let strings = self.strings.borrow();
                     let mut uncached = uncached.iter();

@@ -57,6 +57,20 @@ pub fn install(lua: &Lua) -> mlua::Result<()> {
     }
 }
 
+/// The string at `index` as Rust text (an error message), or a description when the value
+/// there is not a string (read without converting it, which could allocate).
+///
+/// # Safety
+/// `state` is a valid Lua state and `index` a valid stack index in it.
+pub unsafe fn string_at(state: *mut ffi::lua_State, index: c_int) -> String {
+    if ffi::lua_type(state, index) != ffi::LUA_TSTRING {
+        return "an error that is not a string".to_string();
+    }
+    let mut len = 0usize;
+    let bytes = ffi::lua_tolstring(state, index, &mut len) as *const u8;
+    String::from_utf8_lossy(std::slice::from_raw_parts(bytes, len)).into_owned()
+}
+
 /// Pushes `run_job`; false when it is not there (then what was pushed is not a function).
 /// Lua 5.4 pushes a light C function, which allocates nothing; on Lua 5.1 and LuaJIT pushing
 /// a C function makes a closure, which may raise, so the one [`install`] made is read from the
@@ -93,7 +107,7 @@ pub unsafe fn protected(
         if !push_run_job(state) {
             ffi::lua_settop(state, top);
             return Err(mlua::Error::runtime(
-                "golog: internal error: the protected-call function is missing",
+                "the protected-call function is missing",
             ));
         }
         let mut job: Job = &mut job;
@@ -108,14 +122,7 @@ pub unsafe fn protected(
         }
         let status = ffi::lua_pcall(state, nargs, 1, 0);
         if status != ffi::LUA_OK {
-            let mut len = 0usize;
-            let text = ffi::lua_tolstring(state, -1, &mut len);
-            let message = if text.is_null() {
-                "a Lua error".to_string()
-            } else {
-                String::from_utf8_lossy(std::slice::from_raw_parts(text.cast::<u8>(), len))
-                    .into_owned()
-            };
+            let message = string_at(state, -1);
             ffi::lua_settop(state, top);
             return Err(if status == ffi::LUA_ERRMEM {
                 mlua::Error::MemoryError(message)

@@ -19,10 +19,10 @@
 //! construction. The loops that allocate (`new_list`, `move_situation`) run in protected
 //! mode, in closures that own nothing a `longjmp` could skip the destructor of.
 //!
-//! Why `unsafe` here (and in `protected.rs` and `LuaHost::call`), measured (valgrind's instruction counts, stock Lua 5.4,
-//! `benches/profile.sh elevator 400 first`, `benches/instructions.sh`, and benches/README.md
-//! "Where the time goes"): an effect axiom of elevator(F) gets and returns lists of up to F
-//! tuples. Through mlua's safe API every element read costs a `Table::raw_get` (a stack
+//! Why `unsafe` here (and in `protected.rs` and `LuaHost::call`), measured (valgrind's
+//! instruction counts, stock Lua 5.4, `benches/profile.sh elevator 400 first`,
+//! `benches/instructions.sh`, and benches/README.md "Where the time goes"): an effect axiom
+//! of elevator(F) gets and returns lists of up to F tuples. Through mlua's safe API every element read costs a `Table::raw_get` (a stack
 //! guard, a push, a conversion: a few hundred instructions), and through a Lua loop every
 //! `type`, `rawlen` and `getmetatable` is a C-function call; the loops here read an element
 //! in a few dozen. elevator(200) takes half the instructions it took with the Lua loops. The
@@ -407,9 +407,7 @@ pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Resul
         })?
     };
     let Value::Table(list) = list else {
-        return Err(mlua::Error::runtime(
-            "golog: internal error: new_list made no table",
-        ));
+        return Err(mlua::Error::runtime("new_list made no table"));
     };
     let list_address = list.to_pointer() as usize;
     Ok((
