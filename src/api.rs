@@ -169,12 +169,10 @@ function M.Member(v, list)
 end
 
 local helpers = {}
--- Calls an axiom: true, result or false, message. (A Lua function: on LuaJIT, calling the
--- axiom with lua_pcall from Rust instead took about 1.5x the instructions per Poss call.)
-function helpers.invoke(f, ...)
-  local ok, r = pcall(f, ...)
-  if ok then return true, r end
-  return false, tostring(r)
+-- An axiom's error value as its message (LuaHost::call calls axioms with lua_pcall and
+-- this only for an error that is not a string).
+function helpers.message_of(r)
+  return tostring(r)
 end
 -- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
 -- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero (kind

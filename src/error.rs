@@ -29,6 +29,9 @@ pub enum Error {
     InsideAxiom,
     /// Lua ran out of memory (its allocator failed, or a memory limit was reached).
     OutOfMemory,
+    /// Lua's C stack or stack limit was reached inside one of our Lua calls: axioms, helpers
+    /// and metamethods nested too deeply (an axiom's own overflow is an `Axiom` error).
+    StackOverflow,
     /// The host failed underneath us (a broken metamethod in `env`, a state gone).
     Host(String),
 }
@@ -58,6 +61,7 @@ impl fmt::Display for Error {
             }
             Error::InsideAxiom => write!(f, "golog: Do called from inside an axiom"),
             Error::OutOfMemory => write!(f, "golog: not enough memory"),
+            Error::StackOverflow => write!(f, "golog: stack overflow (calls nested too deeply)"),
             Error::Host(message) => write!(f, "golog: internal error: {message}"),
         }
     }

@@ -319,7 +319,7 @@ impl Machine {
                     env = Rc::from(frame);
                 }
                 Stmt::Test(formula) => {
-                    return check(*formula, self.node, &env.to_vec(), self.ctx(host));
+                    return check(*formula, self.node, &env, self.ctx(host));
                 }
                 Stmt::Choice(branches) => {
                     let Some(first) = branches.first() else {
@@ -362,7 +362,7 @@ impl Machine {
                                 false
                             }
                         }
-                        None => check(cond.formula, self.node, &env.to_vec(), self.ctx(host))?,
+                        None => check(cond.formula, self.node, &env, self.ctx(host))?,
                     };
                     if holds {
                         stmt = *then_branch;
@@ -393,7 +393,7 @@ impl Machine {
                             env = witness;
                         }
                         None => {
-                            if !check(cond.formula, self.node, &env.to_vec(), self.ctx(host))? {
+                            if !check(cond.formula, self.node, &env, self.ctx(host))? {
                                 self.cont = again.and_then(|frame| frame.next.clone());
                                 return Ok(true);
                             }

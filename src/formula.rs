@@ -366,6 +366,11 @@ fn matches(args: &[Operand], bindings: &Bindings, tuple: &[Term]) -> bool {
 }
 
 /// Whether the formula holds (has a witness) with these bindings; binds nothing outside.
-pub fn check(formula: FormulaId, node: NodeId, bindings: &Bindings, ctx: Ctx<'_>) -> Result<bool> {
-    Solver::new(formula, node, bindings.clone()).next(ctx)
+pub fn check(
+    formula: FormulaId,
+    node: NodeId,
+    bindings: &[Option<Term>],
+    ctx: Ctx<'_>,
+) -> Result<bool> {
+    Solver::new(formula, node, bindings.to_vec()).next(ctx)
 }

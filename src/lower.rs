@@ -171,10 +171,10 @@ pub fn initial_value(
     lua: &Lua,
     value: &Value,
     arity: usize,
-    fluent_name: &str,
+    fluent_name: &dyn Fn() -> String,
     interner: &mut Interner,
 ) -> Result<Result<Vec<crate::term::Tuple>>> {
-    let where_ = format!("fluent {fluent_name}: value");
+    let where_ = || format!("fluent {}: value", fluent_name());
     let cell = std::cell::RefCell::new(std::mem::take(interner));
     let result = crate::lua_host::read_value(lua, value, arity, &where_, &cell, &|_| None);
     *interner = cell.into_inner();
@@ -631,7 +631,7 @@ impl<'a> Lowerer<'a> {
                     self.lua,
                     &value,
                     arity,
-                    &text,
+                    &|| text.clone(),
                     self.interner,
                 )?)
             }

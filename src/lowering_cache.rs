@@ -26,7 +26,7 @@ use crate::error::Result;
 use crate::lower::initial_value;
 use crate::lua_host::{host_error as host, Helpers};
 use crate::read_log::{Key, Read};
-use crate::term::Interner;
+use crate::term::{identical, Interner};
 
 /// How many lowerings are kept (per Lua state).
 pub const CAPACITY: usize = 4;
@@ -173,25 +173,34 @@ impl LoweringCache {
     }
 }
 
-/// A kept lowering with its table-valued `initially` values read again.
+/// A kept lowering with its table-valued `initially` values read again. The domain is
+/// copied only when one of them differs from what it holds (a robot's loop rarely changes
+/// them between calls).
 fn reread_values(lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
-    if lowered.value_initially.is_empty() {
-        return Ok(lowered);
-    }
-    let mut domain = (*lowered.domain).clone();
+    let mut changed = Vec::new();
     for (fluent, table) in &lowered.value_initially {
         let value: Value = table.raw_get("initially").map_err(host)?;
-        let decl = &mut domain.fluents[*fluent as usize];
-        let name = lowered.interner.text(decl.name);
-        decl.initially = Initially::Value(initial_value(
-            lua,
-            &value,
-            decl.arity,
-            &name,
-            &mut lowered.interner,
-        )?);
+        let decl = &lowered.domain.fluents[*fluent as usize];
+        let (arity, name) = (decl.arity, decl.name);
+        let text = lowered.interner.text(name);
+        let value = initial_value(lua, &value, arity, &|| text.clone(), &mut lowered.interner)?;
+        let same = match (&decl.initially, &value) {
+            (Initially::Value(Ok(old)), Ok(new)) => {
+                old.len() == new.len() && old.iter().zip(new).all(|(a, b)| identical(a, b))
+            }
+            _ => false,
+        };
+        if !same {
+            changed.push((*fluent, value));
+        }
     }
-    lowered.domain = Rc::new(domain);
+    if !changed.is_empty() {
+        let mut domain = (*lowered.domain).clone();
+        for (fluent, value) in changed {
+            domain.fluents[fluent as usize].initially = Initially::Value(value);
+        }
+        lowered.domain = Rc::new(domain);
+    }
     Ok(lowered)
 }
 
@@ -243,6 +252,13 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
                     _ => unreachable!("matched above"),
                 };
                 let p = t.to_pointer() as usize;
+                // A key a `next` walk found is one a raw read by index or name may also
+                // have read: the same read, kept once.
+                let key = match key {
+                    Key::Value(Value::Integer(i)) if i >= 1 => Key::Int(i as usize),
+                    Key::Value(Value::String(s)) => Key::Str(s.as_bytes().to_vec()),
+                    key => key,
+                };
                 let key = match key {
                     Key::Int(i) => {
                         if !seen_int.insert((p, i)) {

@@ -31,10 +31,19 @@ use crate::situation::NodeId;
 use crate::term::{Interner, Term, Tuple};
 use crate::world::{Host, World};
 
-/// An mlua error as ours: running out of memory says so; anything else is the host's failure.
+/// An mlua error as ours: running out of memory and Lua's stack limit say so; anything else
+/// is the host's failure.
 pub fn host_error(e: mlua::Error) -> Error {
     match e {
         mlua::Error::MemoryError(_) => Error::OutOfMemory,
+        // Lua's "C stack overflow" / "stack overflow", met where the nesting hit the limit.
+        mlua::Error::RuntimeError(m)
+            if m.lines()
+                .next()
+                .is_some_and(|l| l.contains("stack overflow")) =>
+        {
+            Error::StackOverflow
+        }
         e => Error::Host(e.to_string()),
     }
 }
@@ -61,7 +70,7 @@ pub struct Shared {
 
 /// The Lua helpers through which axioms are called (api.rs's helper chunk), fetched once.
 pub struct Helpers {
-    pub invoke: Function,
+    pub message_of: Function,
     pub unchanged: Function,
     pub compile_unchanged: Function,
 }
@@ -77,7 +86,7 @@ impl Shared {
             .map_err(host_error)?;
         let get = |name: &str| -> Result<Function> { table.raw_get(name).map_err(host_error) };
         let helpers = Rc::new(Helpers {
-            invoke: get("invoke")?,
+            message_of: get("message_of")?,
             unchanged: get("unchanged")?,
             compile_unchanged: get("compile_unchanged")?,
         });
@@ -126,7 +135,7 @@ struct SitTable {
 pub struct LuaHost {
     lua: WeakLua,
     axioms: Table,
-    invoke: Function,
+    message_of: Function,
     env: Table,
     /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
     /// axioms, and its situation tables are recognized. A helper's host (`holds`,
@@ -134,8 +143,6 @@ pub struct LuaHost {
     search: bool,
     shared: Rc<Shared>,
     sits: RefCell<Vec<SitTable>>,
-    /// The axiom functions fetched so far, by `AxiomId`.
-    axiom_fns: RefCell<Vec<Option<Value>>>,
     /// The Lua strings made so far for interned strings, by `StrId`.
     strings: RefCell<Vec<Option<mlua::LuaString>>>,
     /// By fluent (the first [`MAX_KEPT`]): the value an effect axiom returned, when it is
@@ -217,12 +224,11 @@ impl LuaHost {
         Ok(LuaHost {
             lua: lua.weak(),
             axioms,
-            invoke: helpers.invoke.clone(),
+            message_of: helpers.message_of.clone(),
             env,
             search,
             shared,
             sits: RefCell::new(Vec::new()),
-            axiom_fns: RefCell::new(Vec::new()),
             strings: RefCell::new(Vec::new()),
             kept: RefCell::new(Vec::new()),
         })
@@ -388,24 +394,6 @@ impl LuaHost {
         Ok(index)
     }
 
-    /// The axiom function `axiom` (fetched from the axiom table once).
-    fn axiom_function(&self, axiom: AxiomId) -> Result<Value> {
-        let index = axiom as usize;
-        if let Some(Some(f)) = self.axiom_fns.borrow().get(index) {
-            return Ok(f.clone());
-        }
-        let function: Value = self.axioms.raw_get(axiom).map_err(host_error)?;
-        if index >= MAX_CACHED {
-            return Ok(function);
-        }
-        let mut fns = self.axiom_fns.borrow_mut();
-        if fns.len() <= index {
-            fns.resize(index + 1, None);
-        }
-        fns[index] = Some(function.clone());
-        Ok(function)
-    }
-
     /// Marks an axiom call as running until the guard drops: the axiom depth, the env its
     /// helpers default to, and the situation table of `node` (pinned), whose index in the
     /// pool it returns.
@@ -448,15 +436,6 @@ impl LuaHost {
         Ok(uncached)
     }
 
-    /// Makes sure axiom `axiom` is in `axiom_fns` when its id is one that is cached.
-    fn cache_axiom(&self, axiom: AxiomId) -> Result<()> {
-        let index = axiom as usize;
-        if index >= MAX_CACHED || matches!(self.axiom_fns.borrow().get(index), Some(Some(_))) {
-            return Ok(());
-        }
-        self.axiom_function(axiom).map(drop)
-    }
-
     /// Calls axiom `axiom` with the terms `args`, then `prev` (if any), then the situation
     /// of `node` (if any, pinned for the call), through the pcall helper, pushing them on
     /// the stack directly (no handle is made for the function, the situation or the
@@ -471,7 +450,6 @@ impl LuaHost {
             want,
         } = call;
         let lua = self.lua()?;
-        self.cache_axiom(axiom)?;
         let uncached = self.strings_of(&lua, world, args)?;
         let guard = self.begin_call(&lua, world, node)?;
         let outcome = lua.exec_raw_lua(|raw| {
@@ -485,21 +463,16 @@ impl LuaHost {
                 let state = raw.state();
                 let top = ffi::lua_gettop(state);
                 let n_args =
-                    1 + args.len() + usize::from(prev.is_some()) + usize::from(guard.sit.is_some());
-                if ffi::lua_checkstack(state, (n_args + 2) as c_int) == 0 {
+                    args.len() + usize::from(prev.is_some()) + usize::from(guard.sit.is_some());
+                if ffi::lua_checkstack(state, (n_args + 3) as c_int) == 0 {
                     return Err(mlua::Error::StackError);
                 }
                 let pushed = (|| -> mlua::Result<()> {
-                    raw.push(&self.invoke)?;
-                    match self.axiom_fns.borrow().get(axiom as usize) {
-                        Some(Some(f)) => raw.push_value(f)?,
-                        _ => {
-                            // Past MAX_CACHED: read from the axiom table, raw.
-                            raw.push(&self.axioms)?;
-                            ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
-                            ffi::lua_remove(state, -2);
-                        }
-                    }
+                    // The function, read raw from the axiom table (a raw read costs less
+                    // than fetching and keeping a handle for it).
+                    raw.push(&self.axioms)?;
+                    ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
+                    ffi::lua_remove(state, -2);
                     let strings = self.strings.borrow();
                     let mut uncached = uncached.iter();
                     for term in args {
@@ -532,8 +505,15 @@ impl LuaHost {
                     ffi::lua_settop(state, top);
                     return Err(e);
                 }
-                let status = ffi::lua_pcall(state, n_args as c_int, 2, 0);
-                let outcome = if status != ffi::LUA_OK || ffi::lua_toboolean(state, -2) == 0 {
+                let status = ffi::lua_pcall(state, n_args as c_int, 1, 0);
+                let outcome = if status != ffi::LUA_OK {
+                    // The error value, as `tostring` gives it (a string as it is).
+                    if ffi::lua_type(state, -1) != ffi::LUA_TSTRING
+                        && raw.push(&self.message_of).is_ok()
+                    {
+                        ffi::lua_rotate(state, -2, 1);
+                        ffi::lua_pcall(state, 1, 1, 0);
+                    }
                     Err(string_at(state, -1))
                 } else if matches!(want, Want::Truth) {
                     Ok(Got::Truth(ffi::lua_toboolean(state, -1) != 0))
@@ -620,7 +600,7 @@ impl Host for LuaHost {
                     want: Want::Value,
                 };
                 let value = self.call(world, call, origin)?.into_value();
-                let where_ = format!("fluent {name}: value");
+                let where_ = || format!("fluent {name}: value");
                 let lua = self.lua()?;
                 read_value(&lua, &value, decl.arity, &where_, &world.interner, &|_| {
                     None
@@ -721,10 +701,10 @@ impl Host for LuaHost {
 }
 
 /// How many fluents' values one host keeps as Lua lists (`LuaHost::kept`), within the
-/// references Lua 5.1 and LuaJIT allow (with [`MAX_CACHED`] strings and axiom functions).
+/// references Lua 5.1 and LuaJIT allow (with [`MAX_CACHED`] strings).
 const MAX_KEPT: usize = 256;
 
-/// How many strings and axiom functions one host keeps references to (the first ids): Lua
+/// How many strings one host keeps references to (the first ids): Lua
 /// 5.1 and LuaJIT cap the references a C function may hold at about 8000.
 const MAX_CACHED: usize = 1024;
 
@@ -748,24 +728,17 @@ fn tuples_of(terms: &[Term], arity: usize, reuse: &dyn Fn(&[Term]) -> Option<Tup
 
 /// Checks a value that the domain gave for a fluent (SPEC §15 rule 21) and reads it into
 /// tuples (raw, in [`raw_lua::flatten`]). `where_` names it in messages (`fluent on:
-/// value`); `reuse` gives an existing tuple equal to new terms, to share it.
+/// value`), made only when it is wrong; `reuse` gives an existing tuple equal to new terms,
+/// to share it.
 pub fn read_value(
     lua: &Lua,
     value: &Value,
     arity: usize,
-    where_: &str,
+    where_: &dyn Fn() -> String,
     interner: &RefCell<Interner>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
 ) -> Result<Vec<Tuple>> {
-    let (tuples, _) = read_table_value(
-        lua,
-        value,
-        arity,
-        &|| where_.to_string(),
-        interner,
-        reuse,
-        None,
-    )?;
+    let (tuples, _) = read_table_value(lua, value, arity, where_, interner, reuse, None)?;
     Ok(tuples)
 }
 
@@ -821,5 +794,22 @@ fn read_table_value(
             bad.got,
             arity,
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stack_overflow_is_not_an_internal_error() {
+        let overflow =
+            mlua::Error::RuntimeError("C stack overflow\nstack traceback:\n\t[C]: in ?".into());
+        assert_eq!(host_error(overflow), Error::StackOverflow);
+        let other = mlua::Error::RuntimeError("attempt to index a nil value".into());
+        assert!(matches!(host_error(other), Error::Host(_)));
+        // Only the first line counts: a traceback naming a function is not an overflow.
+        let named = mlua::Error::RuntimeError("boom\n\tin function 'stack overflow'".into());
+        assert!(matches!(host_error(named), Error::Host(_)));
     }
 }

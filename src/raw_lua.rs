@@ -240,19 +240,30 @@ unsafe fn flatten_at(
     })
 }
 
-/// The integer key at `index`, when it is one from 1 up (a float key is one on Lua 5.1 and
-/// LuaJIT, whose numbers are floats).
+/// The key at `index` when it is an integer from 1 to `max` (a number key with an integral
+/// value: Lua 5.4 stores a float key with one as that integer, and Lua 5.1 and LuaJIT have
+/// only floats). One type query and one conversion; a string key is not converted.
 ///
 /// # Safety
 /// `state` is a valid Lua state and `index` a valid stack index in it.
-unsafe fn positive_key(state: *mut ffi::lua_State, index: c_int) -> Option<usize> {
+unsafe fn index_key(state: *mut ffi::lua_State, index: c_int, max: usize) -> Option<usize> {
     if ffi::lua_type(state, index) != ffi::LUA_TNUMBER {
         return None;
     }
-    match number_at(state, index) {
-        Some(Term::Int(i)) if i >= 1 => usize::try_from(i).ok(),
-        _ => None,
-    }
+    #[cfg(feature = "lua54")]
+    let key = {
+        let mut is_integer = 0;
+        let key = ffi::lua_tointegerx(state, index, &mut is_integer);
+        usize::try_from(key).ok().filter(|_| is_integer != 0)?
+    };
+    #[cfg(not(feature = "lua54"))]
+    let key = {
+        let key = ffi::lua_tonumber(state, index);
+        // Saturating; equal back only when integral and in range.
+        let k = key as usize;
+        (k as f64 == key).then_some(k)?
+    };
+    (1..=max).contains(&key).then_some(key)
 }
 
 /// Reads, with `lua_next`, the leading elements of a list (at `table`, of raw length `n`, with
@@ -283,7 +294,7 @@ unsafe fn read_ours(
     let mut walked_all = true;
     ffi::lua_pushnil(state);
     while ffi::lua_next(state, table) != 0 {
-        let found = (positive_key(state, key) == Some(read + 1)
+        let found = (index_key(state, key, n) == Some(read + 1)
             && ffi::lua_type(state, tuple) == ffi::LUA_TTABLE)
             .then(|| {
                 let address = ffi::lua_topointer(state, tuple) as usize;
@@ -329,12 +340,8 @@ unsafe fn read_tuple(
     let mut count = 0;
     ffi::lua_pushnil(state);
     while ffi::lua_next(state, tuple) != 0 {
-        let term = match positive_key(state, -2) {
-            Some(j) if j <= arity => {
-                term_at(state, -1, ffi::lua_type(state, -1), interner).map(|t| (j, t))
-            }
-            _ => None,
-        };
+        let term = index_key(state, -2, arity)
+            .and_then(|j| term_at(state, -1, ffi::lua_type(state, -1), interner).map(|t| (j, t)));
         ffi::lua_settop(state, -2); // keeps the key
         let Some((j, term)) = term else {
             ffi::lua_settop(state, tuple);
