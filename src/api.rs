@@ -503,19 +503,51 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
 }
 
 /// Per axiom of the table (index 0 unused), how many arguments it can see
-/// (`Domain::axiom_params`).
+/// (`Domain::axiom_params`): a Lua function's declared parameters unless it is vararg;
+/// `u32::MAX` (everything) for anything else.
+///
+/// On Lua 5.4 the parameters come from `lua_getinfo` (mlua's `Function::info`), which needs
+/// no debug library: the embedded states of the CLI and of `golog::Golog` load mlua's safe
+/// libraries only. Lua 5.1's `lua_getinfo` does not report parameters, and LuaJIT reports
+/// them to `debug.getinfo` only, so there the helper asks `debug.getinfo` when it is there.
 fn visible_params(lua: &Lua, axioms: &Table) -> Result<Vec<u32>> {
+    let n = axioms.raw_len();
+    let mut params = vec![u32::MAX];
+    if cfg!(feature = "lua54") {
+        for i in 1..=n {
+            let count = match axioms.raw_get::<Value>(i).map_err(host)? {
+                Value::Function(f) => declared_params(&f),
+                _ => u32::MAX,
+            };
+            params.push(count);
+        }
+        return Ok(params);
+    }
     let helpers: Table = lua.named_registry_value("golog.helpers").map_err(host)?;
     let helper: mlua::Function = helpers.raw_get("visible_params").map_err(host)?;
-    let n = axioms.raw_len();
     let counts: Vec<i64> = helper.call((axioms.clone(), n)).map_err(host)?;
-    let mut params = vec![u32::MAX];
     params.extend(
         counts
             .into_iter()
             .map(|c| u32::try_from(c).unwrap_or(u32::MAX)),
     );
     Ok(params)
+}
+
+/// The parameters a Lua 5.4 function declares, `u32::MAX` for a vararg or C function.
+#[cfg(feature = "lua54")]
+fn declared_params(f: &mlua::Function) -> u32 {
+    let info = f.info();
+    if info.is_vararg {
+        u32::MAX
+    } else {
+        u32::from(info.num_params)
+    }
+}
+
+#[cfg(not(feature = "lua54"))]
+fn declared_params(_: &mlua::Function) -> u32 {
+    u32::MAX
 }
 
 /// Adds the actions of a given situation to the world's tree; the node they reach.
@@ -822,4 +854,32 @@ pub fn register(lua: &Lua) -> mlua::Result<Table> {
     }
     shared(lua);
     Ok(module)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A state with mlua's safe libraries has no `debug` library (the CLI's, `golog::Golog`'s):
+    /// on Lua 5.4 the declared parameters are still known; elsewhere every axiom gets all.
+    #[test]
+    fn visible_params_without_the_debug_library() -> mlua::Result<()> {
+        let lua = Lua::new();
+        register(&lua)?;
+        assert!(lua.globals().get::<Value>("debug")?.is_nil());
+        let axioms: Table = lua
+            .load(
+                "return {function(n) end, function(n, prev, s) end, function(...) end, print, {}}",
+            )
+            .eval()?;
+        let params = visible_params(&lua, &axioms).map_err(mlua::Error::external)?;
+        let all = u32::MAX;
+        let expected = if cfg!(feature = "lua54") {
+            vec![all, 1, 3, all, all, all]
+        } else {
+            vec![all; 6]
+        };
+        assert_eq!(params, expected);
+        Ok(())
+    }
 }
