@@ -10,10 +10,12 @@
 //! search does; every axiom call marks itself in [`Shared`] (so `Do` inside it is refused).
 //!
 //! An axiom call pushes its function, arguments and situation table on the Lua stack itself
-//! and calls the `invoke` helper with `lua_pcall` (the one `unsafe` block here, see
+//! and calls the function with `lua_pcall` (the one `unsafe` block here, see
 //! `LuaHost::call`): through mlua's `Function::call` each of them took a handle made and
 //! dropped per call, and a list of them, about 5 % of the instructions of a search whose
-//! work is small `Poss` calls (queens(8), the paper's `Do`; `benches/instructions.sh`).
+//! work is small `Poss` calls (queens(8), the paper's `Do`; `benches/instructions.sh`); a
+//! Lua helper around the call (`pcall(f, ...)`: a vararg frame and a `pcall` per call) is
+//! gone too.
 
 use std::cell::{Cell, RefCell};
 use std::os::raw::c_int;
@@ -437,10 +439,11 @@ impl LuaHost {
     }
 
     /// Calls axiom `axiom` with the terms `args`, then `prev` (if any), then the situation
-    /// of `node` (if any, pinned for the call), through the pcall helper, pushing them on
-    /// the stack directly (no handle is made for the function, the situation or the
-    /// arguments, and for `Want::Truth` none for the result). Errors come back prefixed with
-    /// `origin`.
+    /// of `node` (if any, pinned for the call), with `lua_pcall`, pushing them on the stack
+    /// directly (no handle is made for the function, the situation or the arguments, and for
+    /// `Want::Truth` none for the result). An error value that is not a string becomes its
+    /// message through the `message_of` helper (`tostring`, which may run `__tostring`).
+    /// Errors come back prefixed with `origin`.
     fn call(&self, world: &World, call: Call<'_>, origin: impl Fn() -> String) -> Result<Got> {
         let Call {
             axiom,
