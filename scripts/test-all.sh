@@ -20,6 +20,9 @@ cd "$(dirname "$0")/.."
 # The stock interpreters and module headers; skipped hosts are reported if this cannot install.
 bash scripts/install-deps.sh || echo "test-all: continuing without the missing packages"
 
+# Each section's heading says how long the suite has run (CI has 30 minutes).
+section() { echo "== $1 (at $((SECONDS / 60)) min $((SECONDS % 60)) s)"; }
+
 require_all="${GOLOG_REQUIRE_ALL_HOSTS:-0}"
 skipped=()
 skip() {
@@ -31,32 +34,32 @@ skip() {
   skipped+=("$1")
 }
 
-echo "== cargo test (embedded Lua 5.4)"
+section "cargo test (embedded Lua 5.4)"
 cargo test
 
-echo "== hostile-input suite on an unoptimized build (opt-level 0: the largest stack frames)"
+section "hostile-input suite on an unoptimized build (opt-level 0: the largest stack frames)"
 # Same target dir as above: the dependencies keep their own opt-level (Cargo.toml's
 # profile.dev.package."*"), so only golog itself is rebuilt.
 CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --test hostile
 
 for host in lua51 luajit; do
-  echo "== differential property tests and running out of memory (embedded $host)"
+  section "differential property tests and running out of memory (embedded $host)"
   PROPTEST_CASES="${PROPTEST_CASES:-500}" cargo test --no-default-features \
     --features "$host,vendored" --test differential --test native_memory
 done
 
 for host in lua51 lua54 luajit; do
-  echo "== build the module for $host"
+  section "build the module for $host"
   bash scripts/build-module.sh "$host"
 done
 
 for impl in reference native; do
-  echo "== compat corpus: $impl on stock interpreters"
+  section "compat corpus: $impl on stock interpreters"
   bash compat_tests/run-stock.sh "$impl"
 done
 
 if command -v luarocks >/dev/null 2>&1; then
-  echo "== luarocks make into a scratch tree"
+  section "luarocks make into a scratch tree"
   tree=$(mktemp -d)
   luarocks make --tree "$tree" golog-rs-dev-1.rockspec >/dev/null
   lua_of_luarocks=$(luarocks config variables.LUA)
@@ -72,17 +75,17 @@ else
   skip "luarocks (Debian package luarocks)"
 fi
 
-echo "== benchmarks smoke run"
+section "benchmarks smoke run"
 bash benches/smoke.sh
 
-echo "== fuzz smoke run (the lowering target, ${FUZZ_TIME:-60} s)"
+section "fuzz smoke run (the lowering target, ${FUZZ_TIME:-60} s)"
 fuzz_log=$(mktemp)
 bash scripts/fuzz-smoke.sh | tee "$fuzz_log"
 if grep -q "^fuzz: SKIPPED" "$fuzz_log"; then skip "fuzz ($(grep -m1 '^fuzz: SKIPPED' "$fuzz_log"))"; fi
 rm -f "$fuzz_log"
 
 if [ "${#skipped[@]}" -gt 0 ]; then
-  echo "test-all: done, SKIPPED: ${skipped[*]}"
+  echo "test-all: done in $((SECONDS / 60)) min $((SECONDS % 60)) s, SKIPPED: ${skipped[*]}"
 else
-  echo "test-all: done, nothing skipped"
+  echo "test-all: done in $((SECONDS / 60)) min $((SECONDS % 60)) s, nothing skipped"
 fi
