@@ -508,46 +508,43 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
 ///
 /// On Lua 5.4 the parameters come from `lua_getinfo` (mlua's `Function::info`), which needs
 /// no debug library: the embedded states of the CLI and of `golog::Golog` load mlua's safe
-/// libraries only. Lua 5.1's `lua_getinfo` does not report parameters, and LuaJIT reports
-/// them to `debug.getinfo` only, so there the helper asks `debug.getinfo` when it is there.
-fn visible_params(lua: &Lua, axioms: &Table) -> Result<Vec<u32>> {
-    let n = axioms.raw_len();
+/// libraries only.
+#[cfg(feature = "lua54")]
+fn visible_params(_: &Lua, axioms: &Table) -> Result<Vec<u32>> {
     let mut params = vec![u32::MAX];
-    if cfg!(feature = "lua54") {
-        for i in 1..=n {
-            let count = match axioms.raw_get::<Value>(i).map_err(host)? {
-                Value::Function(f) => declared_params(&f),
-                _ => u32::MAX,
-            };
-            params.push(count);
-        }
-        return Ok(params);
+    for i in 1..=axioms.raw_len() {
+        params.push(match axioms.raw_get::<Value>(i).map_err(host)? {
+            Value::Function(f) => {
+                let info = f.info();
+                if info.is_vararg {
+                    u32::MAX
+                } else {
+                    u32::from(info.num_params)
+                }
+            }
+            _ => u32::MAX,
+        });
     }
+    Ok(params)
+}
+
+/// [`visible_params`] on Lua 5.1 and LuaJIT: Lua 5.1's `lua_getinfo` does not report
+/// parameters, and LuaJIT reports them to `debug.getinfo` only, so the helper asks
+/// `debug.getinfo` when the state has it.
+#[cfg(not(feature = "lua54"))]
+fn visible_params(lua: &Lua, axioms: &Table) -> Result<Vec<u32>> {
     let helpers: Table = lua.named_registry_value("golog.helpers").map_err(host)?;
     let helper: mlua::Function = helpers.raw_get("visible_params").map_err(host)?;
-    let counts: Vec<i64> = helper.call((axioms.clone(), n)).map_err(host)?;
+    let counts: Vec<i64> = helper
+        .call((axioms.clone(), axioms.raw_len()))
+        .map_err(host)?;
+    let mut params = vec![u32::MAX];
     params.extend(
         counts
             .into_iter()
             .map(|c| u32::try_from(c).unwrap_or(u32::MAX)),
     );
     Ok(params)
-}
-
-/// The parameters a Lua 5.4 function declares, `u32::MAX` for a vararg or C function.
-#[cfg(feature = "lua54")]
-fn declared_params(f: &mlua::Function) -> u32 {
-    let info = f.info();
-    if info.is_vararg {
-        u32::MAX
-    } else {
-        u32::from(info.num_params)
-    }
-}
-
-#[cfg(not(feature = "lua54"))]
-fn declared_params(_: &mlua::Function) -> u32 {
-    u32::MAX
 }
 
 /// Adds the actions of a given situation to the world's tree; the node they reach.

@@ -22,8 +22,9 @@
 //! Why `unsafe` here (and in `protected.rs` and `LuaHost::call`), measured (valgrind's
 //! instruction counts, stock Lua 5.4, `benches/profile.sh elevator 400 first`,
 //! `benches/instructions.sh`, and benches/README.md "Where the time goes"): an effect axiom
-//! of elevator(F) gets and returns lists of up to F tuples. Through mlua's safe API every element read costs a `Table::raw_get` (a stack
-//! guard, a push, a conversion: a few hundred instructions), and through a Lua loop every
+//! of elevator(F) gets and returns lists of up to F tuples. Through mlua's safe API every
+//! element read costs a `Table::raw_get` (a stack guard, a push, a conversion: a few hundred
+//! instructions), and through a Lua loop every
 //! `type`, `rawlen` and `getmetatable` is a C-function call; the loops here read an element
 //! in a few dozen. elevator(200) takes half the instructions it took with the Lua loops. The
 //! unsafe surface is these loops, each documented at its `unsafe` block.
