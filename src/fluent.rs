@@ -132,7 +132,7 @@ impl Cursor {
         let mut kept = 0;
         let mut removed = Vec::new();
         for (slot, tuple) in self.iter() {
-            if kept < new.len() && identical(&new[kept], tuple) {
+            if kept < new.len() && (Rc::ptr_eq(&new[kept], tuple) || identical(&new[kept], tuple)) {
                 kept += 1;
             } else {
                 removed.push((slot, tuple.clone()));

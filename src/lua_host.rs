@@ -679,7 +679,8 @@ impl Host for LuaHost {
             &where_,
             &world.interner,
             reuse,
-            ours.as_ref(),
+            ours.as_ref()
+                .map(|ours| raw_lua::Given { ours, tuples: prev }),
         )?;
         let keep = match (still_ours, &value) {
             (Some(tuples), Value::Table(list)) if (fluent as usize) < MAX_KEPT => {
@@ -721,14 +722,6 @@ fn value_error(where_: &str, code: &str, i: i64, j: i64, got: &str, arity: usize
     })
 }
 
-/// Flat terms as tuples of `arity`, sharing existing equal tuples where `reuse` finds them.
-fn tuples_of(terms: &[Term], arity: usize, reuse: &dyn Fn(&[Term]) -> Option<Tuple>) -> Vec<Tuple> {
-    terms
-        .chunks(arity)
-        .map(|chunk| reuse(chunk).unwrap_or_else(|| Rc::from(chunk)))
-        .collect()
-}
-
 /// Checks a value that the domain gave for a fluent (SPEC §15 rule 21) and reads it into
 /// tuples (raw, in [`raw_lua::flatten`]). `where_` names it in messages (`fluent on:
 /// value`), made only when it is wrong; `reuse` gives an existing tuple equal to new terms,
@@ -745,7 +738,7 @@ pub fn read_value(
     Ok(tuples)
 }
 
-/// [`read_value`], naming the value only when it is wrong, and with `ours` (the `prev` an
+/// [`read_value`], naming the value only when it is wrong, and with `given` (the `prev` an
 /// effect axiom was given) also whether the value is still ours: its tuples' addresses.
 fn read_table_value(
     lua: &Lua,
@@ -754,7 +747,7 @@ fn read_table_value(
     where_: &dyn Fn() -> String,
     interner: &RefCell<Interner>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-    ours: Option<&raw_lua::Ours>,
+    given: Option<raw_lua::Given<'_>>,
 ) -> Result<(Vec<Tuple>, Option<Vec<usize>>)> {
     if arity == 0 {
         return match value {
@@ -785,10 +778,10 @@ fn read_table_value(
         let mut interner = interner
             .try_borrow_mut()
             .map_err(|_| Error::Host("interner busy".into()))?;
-        raw_lua::flatten(lua, table, arity, &mut interner, ours).map_err(host_error)?
+        raw_lua::flatten(lua, table, arity, &mut interner, given, reuse).map_err(host_error)?
     };
     match flat {
-        Ok(flat) => Ok((tuples_of(&flat.terms, arity, reuse), flat.ours)),
+        Ok(flat) => Ok((flat.tuples, flat.ours)),
         Err(bad) => Err(value_error(
             &where_(),
             bad.code,

@@ -35,7 +35,7 @@ use mlua::{ffi, Lua, Table, Value};
 
 use crate::domain::{Domain, Named};
 use crate::protected::protected;
-use crate::term::{Interner, StrId, Term, Tuple};
+use crate::term::{identical, Interner, StrId, Term, Tuple};
 
 /// What is wrong with a value: `code` as the Lua `flatten` helper gave it (`"tuple"`: the
 /// i-th element is not a table, `"length"`: it has `j` elements, `"term"`: its j-th element
@@ -121,18 +121,21 @@ unsafe fn term_at(
     }
 }
 
-/// The terms of a fluent value of `arity >= 1` given as a table (SPEC §15 rule 21: a list
-/// of tuples, each a list of exactly `arity` terms), flat and in order, read raw.
+/// The tuples of a fluent value of `arity >= 1` given as a table (SPEC §15 rule 21: a list
+/// of tuples, each a list of exactly `arity` terms), in order, read raw. `reuse` gives an
+/// existing tuple equal to new terms, to share it.
 ///
-/// With `ours` (the `prev` an effect axiom was given, see [`Ours`]), also whether the value
+/// With `given` (the `prev` an effect axiom was given, see [`Given`]), also whether the value
 /// is that very list still holding only tuple tables of it: then the addresses of its tuples,
-/// in order, else `None`.
+/// in order, else `None`. A tuple table of `prev` that still holds its terms gives back the
+/// tuple it was made from, with no lookup.
 pub fn flatten(
     lua: &Lua,
     value: &Table,
     arity: usize,
     interner: &mut Interner,
-    ours: Option<&Ours>,
+    given: Option<Given<'_>>,
+    reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
 ) -> mlua::Result<Result<Flat, BadValue>> {
     lua.exec_raw_lua(|raw| {
         let state = raw.state();
@@ -146,18 +149,18 @@ pub fn flatten(
                 return Err(mlua::Error::StackError);
             }
             raw.push(value)?;
-            let ours = ours.filter(|o| o.list == value.to_pointer() as usize);
-            let result = flatten_at(state, top + 1, arity, interner, ours);
+            let given = given.filter(|g| g.ours.list == value.to_pointer() as usize);
+            let result = flatten_at(state, top + 1, arity, interner, given, reuse);
             ffi::lua_settop(state, top);
             Ok(result)
         }
     })
 }
 
-/// A value read by [`flatten`]: its terms, flat, and (when it passed the check) the addresses
-/// of the tuple tables of a value that is still ours.
+/// A value read by [`flatten`]: its tuples, and (when it passed the check) the addresses of
+/// the tuple tables of a value that is still ours.
 pub struct Flat {
-    pub terms: Vec<Term>,
+    pub tuples: Vec<Tuple>,
     pub ours: Option<Vec<usize>>,
 }
 
@@ -173,6 +176,14 @@ pub struct Ours {
     pub tuples: Vec<usize>,
 }
 
+/// What [`flatten`] knows of the `prev` an effect axiom was given: its tables ([`Ours`]) and
+/// the tuples they were made from, `tuples[k]` the terms of table `ours.tuples[k]`.
+#[derive(Clone, Copy)]
+pub struct Given<'a> {
+    pub ours: &'a Ours,
+    pub tuples: &'a [Tuple],
+}
+
 /// Whether the table at `index` has a metatable (raw; nothing is left on the stack).
 ///
 /// # Safety
@@ -185,7 +196,12 @@ unsafe fn has_metatable(state: *mut ffi::lua_State, index: c_int) -> bool {
     true
 }
 
-/// [`flatten`] of the table at stack index `table` (`ours`: given only when it is that list).
+/// A tuple of `terms`: an existing equal one where `reuse` finds it, else a new one.
+fn tuple_of(terms: &[Term], reuse: &dyn Fn(&[Term]) -> Option<Tuple>) -> Tuple {
+    reuse(terms).unwrap_or_else(|| Tuple::from(terms))
+}
+
+/// [`flatten`] of the table at stack index `table` (`given`: only when it is that list).
 ///
 /// # Safety
 /// `state` is a valid Lua state with a table at `table`, the top of its stack, and four free
@@ -193,21 +209,29 @@ unsafe fn has_metatable(state: *mut ffi::lua_State, index: c_int) -> bool {
 /// `lua_next` (through [`read_ours`]) are made, and `lua_tolstring` only on strings, none of
 /// which can raise an error; the pointer `lua_tolstring` gives is used while its string is on
 /// the stack. Indices stay within the lengths `lua_rawlen` gave, which fit `lua_Integer` (and
-/// `c_int` on Lua 5.1, whose tables cannot be longer).
+/// `c_int` on Lua 5.1, whose tables cannot be longer). `reuse` makes no Lua call.
 unsafe fn flatten_at(
     state: *mut ffi::lua_State,
     table: c_int,
     arity: usize,
     interner: &mut Interner,
-    ours: Option<&Ours>,
+    given: Option<Given<'_>>,
+    reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
 ) -> Result<Flat, BadValue> {
     let n = ffi::lua_rawlen(state, table);
-    let mut terms = Vec::with_capacity(n.saturating_mul(arity));
+    let mut tuples = Vec::with_capacity(n);
+    let mut terms = Vec::with_capacity(arity);
     // The elements that are still ours come first; the rest is read plainly, with the checks
     // that name what is wrong.
-    let (read, addresses) = match ours {
-        Some(ours) if !has_metatable(state, table) => {
-            read_ours(state, table, arity, n, ours, interner, &mut terms)
+    let (read, addresses) = match given {
+        Some(given) if !has_metatable(state, table) => {
+            let mut into = TupleSink {
+                tuples: &mut tuples,
+                terms: &mut terms,
+                interner,
+                reuse,
+            };
+            read_ours(state, table, arity, n, given, &mut into)
         }
         _ => (0, None),
     };
@@ -225,6 +249,7 @@ unsafe fn flatten_at(
         if len != arity {
             return Err(bad("length", len as i64, ""));
         }
+        terms.clear();
         for j in 1..=arity {
             let kind = ffi::lua_rawgeti(state, -1, j as ffi::lua_Integer);
             match term_at(state, -1, kind, interner) {
@@ -234,11 +259,21 @@ unsafe fn flatten_at(
             ffi::lua_settop(state, -2);
         }
         ffi::lua_settop(state, -2);
+        tuples.push(tuple_of(&terms, reuse));
     }
     Ok(Flat {
-        terms,
+        tuples,
         ours: addresses,
     })
+}
+
+/// Where [`read_ours`] puts what it reads: the tuples, a buffer for one tuple's terms, and
+/// what makes terms and tuples.
+struct TupleSink<'a, 'r> {
+    tuples: &'a mut Vec<Tuple>,
+    terms: &'a mut Vec<Term>,
+    interner: &'a mut Interner,
+    reuse: &'r dyn Fn(&[Term]) -> Option<Tuple>,
 }
 
 /// The key at `index` when it is an integer from 1 to `max` (a number key with an integral
@@ -268,11 +303,12 @@ unsafe fn index_key(state: *mut ffi::lua_State, index: c_int, max: usize) -> Opt
 }
 
 /// Reads, with `lua_next`, the leading elements of a list (at `table`, of raw length `n`, with
-/// no metatable) that are still [`Ours`]: tables of `ours.tuples`, in their order, with no
-/// metatable and no key besides their `arity` terms. Walking every key also proves that
-/// neither the list nor a tuple has another. Appends their terms to `terms`; returns how many
-/// elements were read, and their addresses when that is all `n` and the list has no other key
-/// (the value is still ours). Stops before the first element that is not, which the caller
+/// no metatable) that are still ours ([`Given`]): tables of `given.ours.tuples`, in their
+/// order, with no metatable and no key besides their `arity` terms. Walking every key also
+/// proves that neither the list nor a tuple has another. Appends their tuples to
+/// `into.tuples` (the one it was made from, when a table still holds its terms); returns how
+/// many elements were read, and their addresses when that is all `n` and the list has no other
+/// key (the value is still ours). Stops before the first element that is not, which the caller
 /// reads plainly.
 ///
 /// # Safety
@@ -283,14 +319,13 @@ unsafe fn read_ours(
     table: c_int,
     arity: usize,
     n: usize,
-    ours: &Ours,
-    interner: &mut Interner,
-    terms: &mut Vec<Term>,
+    given: Given<'_>,
+    into: &mut TupleSink<'_, '_>,
 ) -> (usize, Option<Vec<usize>>) {
     let base = ffi::lua_gettop(state);
     let (key, tuple) = (base + 1, base + 2);
     let mut addresses = Vec::with_capacity(n);
-    let mut next = 0; // where the next tuple may be found in ours.tuples
+    let mut next = 0; // where the next tuple may be found in given.ours.tuples
     let mut read = 0;
     let mut walked_all = true;
     ffi::lua_pushnil(state);
@@ -299,23 +334,33 @@ unsafe fn read_ours(
             && ffi::lua_type(state, tuple) == ffi::LUA_TTABLE)
             .then(|| {
                 let address = ffi::lua_topointer(state, tuple) as usize;
-                let k = ours
+                let k = given
+                    .ours
                     .tuples
                     .get(next..)?
                     .iter()
                     .position(|&a| a == address)?;
-                Some((address, k))
+                Some((address, next + k))
             })
             .flatten();
-        let Some((address, k)) = found else {
+        let Some((address, at)) = found else {
             walked_all = false;
             break;
         };
-        if has_metatable(state, tuple) || !read_tuple(state, tuple, arity, interner, terms) {
+        if has_metatable(state, tuple) || !read_tuple(state, tuple, arity, into) {
             walked_all = false;
             break;
         }
-        next += k + 1;
+        let made_from = given
+            .tuples
+            .get(at)
+            .filter(|made_from| identical(made_from, into.terms));
+        let value = match made_from {
+            Some(made_from) => made_from.clone(),
+            None => tuple_of(into.terms, into.reuse),
+        };
+        into.tuples.push(value);
+        next = at + 1;
         addresses.push(address);
         read += 1;
         ffi::lua_settop(state, key); // keeps the key
@@ -324,8 +369,8 @@ unsafe fn read_ours(
     (read, (walked_all && read == n).then_some(addresses))
 }
 
-/// Appends the terms of the tuple at `tuple` when its keys are exactly `1..=arity` and its
-/// values terms (read with `lua_next`, placed by key); otherwise appends nothing.
+/// Reads into `into.terms` the terms of the tuple at `tuple` and says whether its keys are
+/// exactly `1..=arity` and its values terms (read with `lua_next`, placed by key).
 ///
 /// # Safety
 /// As [`read_ours`], with the tuple at `tuple`, the top of the stack, and two free slots.
@@ -333,30 +378,25 @@ unsafe fn read_tuple(
     state: *mut ffi::lua_State,
     tuple: c_int,
     arity: usize,
-    interner: &mut Interner,
-    terms: &mut Vec<Term>,
+    into: &mut TupleSink<'_, '_>,
 ) -> bool {
-    let start = terms.len();
-    terms.resize(start + arity, Term::Bool(false));
+    into.terms.clear();
+    into.terms.resize(arity, Term::Bool(false));
     let mut count = 0;
     ffi::lua_pushnil(state);
     while ffi::lua_next(state, tuple) != 0 {
-        let term = index_key(state, -2, arity)
-            .and_then(|j| term_at(state, -1, ffi::lua_type(state, -1), interner).map(|t| (j, t)));
+        let term = index_key(state, -2, arity).and_then(|j| {
+            term_at(state, -1, ffi::lua_type(state, -1), into.interner).map(|t| (j, t))
+        });
         ffi::lua_settop(state, -2); // keeps the key
         let Some((j, term)) = term else {
             ffi::lua_settop(state, tuple);
-            terms.truncate(start);
             return false;
         };
-        terms[start + j - 1] = term;
+        into.terms[j - 1] = term;
         count += 1;
     }
-    if count != arity {
-        terms.truncate(start);
-        return false;
-    }
-    true
+    count == arity
 }
 
 /// Pushes a term as the Lua value it was given as (rule 14): mlua's own pushes for each kind.
@@ -474,45 +514,58 @@ pub fn move_situation(
 /// nothing; otherwise removes, in place and keeping the order, every element raw-equal to
 /// `x` or a table of raw length 1 holding it, and returns nothing.
 ///
+/// One pass reads every element, finding the first nil and noting which elements are equal
+/// to `x`; then only the elements after the first equal one are moved. (Reading and comparing
+/// in the same pass, instead of a pass for nils and one that compares and moves, takes one
+/// Lua API call fewer per element and none for the elements before the first removed one.)
+///
 /// # Safety
 /// Called by Lua as a C function, with a table at index 1 and a value at index 2 (the Lua
 /// caller checks both).
 pub unsafe extern "C-unwind" fn retract_simple(state: *mut ffi::lua_State) -> c_int {
     // Every write below goes to a key of 1..n, all present (checked first), so none
     // allocates; the reads are raw; the stack grows by at most two (C functions get
-    // LUA_MINSTACK free slots): nothing here can raise an error.
+    // LUA_MINSTACK free slots): nothing here can raise an error. The list of equal elements
+    // is a Rust allocation, made before any write.
     ffi::lua_settop(state, 2);
     if ffi::lua_type(state, 1) != ffi::LUA_TTABLE {
         return 0; // only the Lua Retract calls this, with a table; anything else: no-op
     }
     let n = ffi::lua_rawlen(state, 1);
+    let mut equal = Vec::new();
     for i in 1..=n {
-        let present = ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer) != ffi::LUA_TNIL;
+        // The element, at 3. A table is never raw-equal to `x`, which is not one.
+        let same = match ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer) {
+            ffi::LUA_TNIL => {
+                ffi::lua_settop(state, 2);
+                ffi::lua_pushinteger(state, i as ffi::lua_Integer);
+                return 1;
+            }
+            ffi::LUA_TTABLE => {
+                ffi::lua_rawlen(state, 3) == 1 && {
+                    ffi::lua_rawgeti(state, 3, 1);
+                    ffi::lua_rawequal(state, 4, 2) != 0
+                }
+            }
+            _ => ffi::lua_rawequal(state, 3, 2) != 0,
+        };
         ffi::lua_settop(state, 2);
-        if !present {
-            ffi::lua_pushinteger(state, i as ffi::lua_Integer);
-            return 1;
+        if same {
+            equal.push(i);
         }
     }
-    let mut kept = 0usize;
-    for i in 1..=n {
-        // The item, at 3. A table is never raw-equal to `x`, which is not one.
-        let same = if ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer) == ffi::LUA_TTABLE {
-            ffi::lua_rawlen(state, 3) == 1 && {
-                ffi::lua_rawgeti(state, 3, 1);
-                let same = ffi::lua_rawequal(state, 4, 2) != 0;
-                ffi::lua_settop(state, 3);
-                same
-            }
-        } else {
-            ffi::lua_rawequal(state, 3, 2) != 0
-        };
-        if same {
-            ffi::lua_settop(state, 2);
-        } else {
-            kept += 1;
-            ffi::lua_rawseti(state, 1, kept as ffi::lua_Integer); // pops the item
+    let Some(&first) = equal.first() else {
+        return 0;
+    };
+    let mut removed = equal.iter().peekable();
+    let mut kept = first - 1;
+    for i in first..=n {
+        if removed.next_if_eq(&&i).is_some() {
+            continue;
         }
+        ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer);
+        kept += 1;
+        ffi::lua_rawseti(state, 1, kept as ffi::lua_Integer); // pops the element
     }
     for i in kept + 1..=n {
         ffi::lua_pushnil(state);

@@ -1931,6 +1931,17 @@ H.eq("Retract __newindex calls", calls, 0)
 local eqmt = {__eq = function() return true end}
 H.eq("Member ignores __eq", Member(setmetatable({}, eqmt), {setmetatable({1}, eqmt)}), false)
 H.eq("Retract nil list", rawlen(Retract(1, nil)), 0)
+-- Only the elements after the first removed one move, and every equal one goes.
+local mixed = {1, {2}, 3, 2, {4}, 2, 5}
+Retract(2, mixed)
+H.eq("Retract keeps the order", table.concat({mixed[1], mixed[2], mixed[3][1], mixed[4]}, " "), "1 3 4 5")
+H.eq("Retract clears the tail", rawlen(mixed) == 4 and mixed[5] == nil and mixed[7] == nil, true)
+-- A nil after an element to remove: the error names it, and the list is unchanged.
+local holey = {"a", "b", "c", "a"}
+holey[3] = nil
+H.eq("a list with a hole at 3", rawlen(holey), 4)
+H.fails("Retract hole after a match", {"Retract[3]", "nil in a list"}, Retract, "a", holey)
+H.eq("Retract hole: list unchanged", table.concat({holey[1], holey[2], tostring(holey[3]), holey[4]}, " "), "a b nil a")
 H.eq("Member false list", Member(1, false), false)
 "###
 );
