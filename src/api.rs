@@ -784,21 +784,17 @@ fn answer(
             world.fluents.contains(world, host, fluent, node, &tuple)?,
         ));
     }
-    let tuples = world.fluents.tuples(world, host, fluent, node)?;
-    let matching: Vec<_> = tuples
-        .into_iter()
-        .filter(|t| {
-            args.iter()
-                .zip(t.iter())
-                .all(|(a, b)| a.is_none_or(|a| a == *b))
-        })
-        .collect();
+    let matching = world.fluents.tuples_where(world, host, fluent, node, |t| {
+        args.iter()
+            .zip(t.iter())
+            .all(|(a, b)| a.is_none_or(|a| a == *b))
+    })?;
     if matching.is_empty() {
         return Ok(Value::Boolean(false));
     }
     // A new list of new tuple tables (SPEC §10), built raw.
-    let (list, _) =
-        crate::raw_lua::new_list(lua, &matching, &world.interner.borrow()).map_err(self::host)?;
+    let list = crate::raw_lua::new_tuple_list(lua, &matching, &world.interner.borrow())
+        .map_err(self::host)?;
     Ok(Value::Table(list))
 }
 

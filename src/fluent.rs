@@ -374,19 +374,24 @@ impl FluentStore {
         Ok(None)
     }
 
-    /// Every tuple of the fluent's value at `node`, in order.
-    pub fn tuples(
+    /// The tuples of the fluent's value at `node` that `accept` takes, in order.
+    pub fn tuples_where(
         &self,
         world: &World,
         host: &dyn Host,
         fluent: FluentId,
         node: NodeId,
+        mut accept: impl FnMut(&[Term]) -> bool,
     ) -> Result<Vec<Tuple>> {
         self.seek(world, host, fluent, node)?;
         let cursor = self.cursors[fluent as usize]
             .try_borrow()
             .map_err(|_| busy())?;
-        Ok(cursor.iter().map(|(_, t)| t.clone()).collect())
+        Ok(cursor
+            .iter()
+            .filter(|(_, t)| accept(t))
+            .map(|(_, t)| t.clone())
+            .collect())
     }
 }
 

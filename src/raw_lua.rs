@@ -438,6 +438,34 @@ unsafe fn push_terms_table(state: *mut ffi::lua_State, terms: &[Term], interner:
 /// `prev`), built raw, with the addresses [`flatten`] checks a returned value against.
 pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Result<(Table, Ours)> {
     let mut addresses = Vec::with_capacity(tuples.len());
+    let list = build_list(lua, tuples, interner, Some(&mut addresses))?;
+    let list_address = list.to_pointer() as usize;
+    Ok((
+        list,
+        Ours {
+            list: list_address,
+            tuples: addresses,
+        },
+    ))
+}
+
+/// A new list of new tuple tables holding `tuples` (SPEC §10: `has_fval`'s result), built
+/// raw.
+pub fn new_tuple_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Result<Table> {
+    build_list(lua, tuples, interner, None)
+}
+
+/// The list of [`new_list`] and [`new_tuple_list`]; with `addresses` (empty, with room for
+/// every tuple), also the addresses of the tuple tables, in order.
+fn build_list(
+    lua: &Lua,
+    tuples: &[Tuple],
+    interner: &Interner,
+    mut addresses: Option<&mut Vec<usize>>,
+) -> mlua::Result<Table> {
+    debug_assert!(addresses
+        .as_ref()
+        .is_none_or(|a| a.is_empty() && a.capacity() >= tuples.len()));
     // SAFETY: `protected` runs the closure under lua_pcall, so running out of memory while a
     // table or string is made unwinds (longjmp) to its pcall, not past a Rust frame with a
     // destructor: the closure owns nothing, and `addresses` has room for every push (no
@@ -449,22 +477,17 @@ pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Resul
             ffi::lua_createtable(state, size_hint(tuples.len()), 0);
             for (i, tuple) in tuples.iter().enumerate() {
                 push_terms_table(state, tuple, interner);
-                addresses.push(ffi::lua_topointer(state, -1) as usize);
+                if let Some(addresses) = addresses.as_deref_mut() {
+                    addresses.push(ffi::lua_topointer(state, -1) as usize);
+                }
                 ffi::lua_rawseti(state, -2, (i + 1) as ffi::lua_Integer);
             }
         })?
     };
-    let Value::Table(list) = list else {
-        return Err(mlua::Error::runtime("new_list made no table"));
-    };
-    let list_address = list.to_pointer() as usize;
-    Ok((
-        list,
-        Ours {
-            list: list_address,
-            tuples: addresses,
-        },
-    ))
+    match list {
+        Value::Table(list) => Ok(list),
+        _ => Err(mlua::Error::runtime("new_list made no table")),
+    }
 }
 
 /// Moves a situation table (SPEC §9's layout) that holds `len` actions to one that keeps the
