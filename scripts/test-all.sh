@@ -3,8 +3,9 @@
 #
 #  1. cargo test: unit and integration tests under the embedded Lua 5.4, among them the compat
 #     corpus on both backends, the differential property tests and the hostile-input suite.
-#  2. The hostile-input suite again on an unoptimized build, and the differential property
-#     tests and the out-of-memory tests again under embedded Lua 5.1 and LuaJIT builds.
+#  2. The hostile-input suite's deep-nesting tests again on an unoptimized build, and the
+#     differential property tests and the out-of-memory tests again under embedded Lua 5.1 and
+#     LuaJIT builds.
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit.
 #  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
@@ -37,10 +38,13 @@ skip() {
 section "cargo test (embedded Lua 5.4)"
 cargo test
 
-section "hostile-input suite on an unoptimized build (opt-level 0: the largest stack frames)"
+section "hostile-input suite's deep-nesting and recursion tests on an unoptimized build (opt-level 0: the largest stack frames)"
 # Same target dir as above: the dependencies keep their own opt-level (Cargo.toml's
-# profile.dev.package."*"), so only golog itself is rebuilt.
-CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --test hostile
+# profile.dev.package."*"), so only golog itself is rebuilt. Only the tests whose depth
+# depends on the size of golog's stack frames (27 of 55; the whole suite at opt-level 0
+# takes a minute more).
+CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --test hostile -- \
+  deep_nesting nesting_limit limits_ recursion do_inside long_continuation
 
 for host in lua51 luajit; do
   section "differential property tests and running out of memory (embedded $host)"
