@@ -774,14 +774,14 @@ fn read_table_value(
             ))
         }
     };
-    let flat = {
+    let read = {
         let mut interner = interner
             .try_borrow_mut()
             .map_err(|_| Error::Host("interner busy".into()))?;
         raw_lua::flatten(lua, table, arity, &mut interner, given, reuse).map_err(host_error)?
     };
-    match flat {
-        Ok(flat) => Ok((flat.tuples, flat.ours)),
+    match read {
+        Ok(read) => Ok((read.tuples, read.ours)),
         Err(bad) => Err(value_error(
             &where_(),
             bad.code,

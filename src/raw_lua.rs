@@ -1,13 +1,13 @@
 //! The hot loops over Lua tables, through Lua's C API instead of mlua's handles: building
-//! an effect axiom's `prev`, checking and reading a fluent value an axiom returned (and
-//! whether it is still that `prev`), moving a situation table, reading `has_fval`'s atom
-//! inside an axiom, the lowering check's pass over its tables, and `Retract`'s pass over a
-//! list.
+//! an effect axiom's `prev` and `has_fval`'s result, checking and reading a fluent value an
+//! axiom returned (and whether it is still that `prev`), moving a situation table, reading
+//! `has_fval`'s atom inside an axiom, the lowering check's pass over its tables, and
+//! `Retract`'s pass over a list.
 //!
 //! In: tuples to build a list of; a value table (a list of tuples) and its fluent's arity,
 //! with the `prev` it may still be; a situation table and the actions to append; an atom
 //! table and the running domain; the lowering check's tables and key counts; for `Retract`,
-//! a list and a non-table term. Out: the new list; the value's terms, flat, or what is wrong
+//! a list and a non-table term. Out: the new list; the value's tuples, or what is wrong
 //! with it (the same codes the Lua `flatten` helper gave), and whether it is still ours; the
 //! moved table; the atom's fluent and arguments, or nothing when it is unusual; whether the
 //! tables are unchanged; the list compacted in place.
@@ -16,7 +16,7 @@
 //! `lua_type`, `lua_to*` on values of the matching type) and writes to keys that are present,
 //! so they allocate nothing in Lua, call no metamethod and raise no Lua error: no `longjmp`
 //! can cross the Rust frames, and SPEC §15 rule 1 (values are read raw) holds by
-//! construction. The loops that allocate (`new_list`, `move_situation`) run in protected
+//! construction. The loops that allocate (`build_list`, `move_situation`) run in protected
 //! mode, in closures that own nothing a `longjmp` could skip the destructor of.
 //!
 //! Why `unsafe` here (and in `protected.rs` and `LuaHost::call`), measured (valgrind's
@@ -136,7 +136,7 @@ pub fn flatten(
     interner: &mut Interner,
     given: Option<Given<'_>>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-) -> mlua::Result<Result<Flat, BadValue>> {
+) -> mlua::Result<Result<ReadValue, BadValue>> {
     lua.exec_raw_lua(|raw| {
         let state = raw.state();
         // SAFETY: the table is pushed on the current thread's stack, after making room for
@@ -159,7 +159,7 @@ pub fn flatten(
 
 /// A value read by [`flatten`]: its tuples, and (when it passed the check) the addresses of
 /// the tuple tables of a value that is still ours.
-pub struct Flat {
+pub struct ReadValue {
     pub tuples: Vec<Tuple>,
     pub ours: Option<Vec<usize>>,
 }
@@ -217,7 +217,7 @@ unsafe fn flatten_at(
     interner: &mut Interner,
     given: Option<Given<'_>>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-) -> Result<Flat, BadValue> {
+) -> Result<ReadValue, BadValue> {
     let n = ffi::lua_rawlen(state, table);
     let mut tuples = Vec::with_capacity(n);
     let mut terms = Vec::with_capacity(arity);
@@ -261,7 +261,7 @@ unsafe fn flatten_at(
         ffi::lua_settop(state, -2);
         tuples.push(tuple_of(&terms, reuse));
     }
-    Ok(Flat {
+    Ok(ReadValue {
         tuples,
         ours: addresses,
     })
@@ -540,7 +540,8 @@ pub fn move_situation(
 /// One pass reads every element, finding the first nil and noting which elements are equal
 /// to `x`; then only the elements after the first equal one are moved. (Reading and comparing
 /// in the same pass, instead of a pass for nils and one that compares and moves, takes one
-/// Lua API call fewer per element and none for the elements before the first removed one.)
+/// Lua API call fewer per element, and the elements before the first removed one are not
+/// written at all.)
 ///
 /// # Safety
 /// Called by Lua as a C function, with a table at index 1 and a value at index 2 (the Lua
