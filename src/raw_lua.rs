@@ -486,7 +486,7 @@ fn build_list(
     };
     match list {
         Value::Table(list) => Ok(list),
-        _ => Err(mlua::Error::runtime("new_list made no table")),
+        _ => Err(mlua::Error::runtime("build_list made no table")),
     }
 }
 
