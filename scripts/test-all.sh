@@ -43,8 +43,15 @@ section "hostile-input suite's deep-nesting and recursion tests on an unoptimize
 # profile.dev.package."*"), so only golog itself is rebuilt. Only the tests whose depth
 # depends on the size of golog's stack frames (27 of 55; the whole suite at opt-level 0
 # takes a minute more).
+# A filter that no longer matches (a test renamed) would pass with no test run: that fails.
+unoptimized_log=$(mktemp)
 CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --test hostile -- \
-  deep_nesting nesting_limit limits_ recursion do_inside long_continuation
+  deep_nesting nesting_limit limits_ recursion do_inside long_continuation 2>&1 | tee "$unoptimized_log"
+if ! grep -Eq "test result: ok\. [1-9][0-9]* passed" "$unoptimized_log"; then
+  echo "test-all: the unoptimized pass's filter ran no hostile test" >&2
+  exit 1
+fi
+rm -f "$unoptimized_log"
 
 for host in lua51 luajit; do
   section "differential property tests and running out of memory (embedded $host)"
