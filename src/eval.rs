@@ -6,14 +6,17 @@
 //! answer), or `None` when the search space is exhausted; the longest situation reached, for
 //! the failure diagnostic. Invariant: the evaluator never recurses on program size, nesting,
 //! procedure recursion or search depth; a failing step backtracks to the newest choice point,
-//! which restores the node, the call depth and the continuation it saved.
+//! which restores the node, the call depth and the continuation it saved, and drops the
+//! nodes made since it was pushed (nothing can reach them again: a depth-first search keeps
+//! only the nodes of its current path and of its choice points, not every node it visited).
 
 use std::rc::Rc;
 
+use crate::ast::ActionId;
 use crate::ast::{Program, Stmt, StmtId};
 use crate::error::{Error, Result};
 use crate::formula::{check, Bindings, Ctx, Solver};
-use crate::situation::NodeId;
+use crate::situation::{NodeId, Tree, ROOT};
 use crate::term::Term;
 use crate::world::{Host, World};
 
@@ -68,9 +71,73 @@ enum Alternative {
 
 struct Choice {
     node: NodeId,
+    /// How many nodes the tree had when the choice was pushed: the later ones are dropped
+    /// when the search backtracks to it.
+    tree_len: u32,
     depth: u64,
     cont: Cont,
     alternative: Alternative,
+}
+
+/// The longest situation reached (the first reached among equally long ones), for the
+/// failure diagnostic. A backtrack may drop its node: its actions are copied out first,
+/// reusing what an earlier copy holds of the same nodes (known by serial).
+struct Longest {
+    node: NodeId,
+    depth: u32,
+    /// The node was dropped: `copy` holds its actions, oldest first.
+    lost: bool,
+    copy: Vec<CopiedAction>,
+    /// The copied actions' arguments, one after another.
+    terms: Vec<Term>,
+}
+
+struct CopiedAction {
+    serial: u64,
+    action: ActionId,
+    /// Where its arguments start in `Longest::terms` (they end where the next one's start).
+    args: usize,
+}
+
+impl Longest {
+    /// Copies the actions of `node` out of the tree (before it drops the node).
+    fn copy_out(&mut self, tree: &Tree) {
+        let mut fresh = Vec::new();
+        let mut node = self.node;
+        while node != ROOT {
+            let depth = tree.depth(node) as usize;
+            if self
+                .copy
+                .get(depth - 1)
+                .is_some_and(|c| c.serial == tree.serial(node))
+            {
+                break;
+            }
+            fresh.push(node);
+            node = tree.parent(node);
+        }
+        let kept = tree.depth(node) as usize;
+        if let Some(first_replaced) = self.copy.get(kept) {
+            self.terms.truncate(first_replaced.args);
+        }
+        self.copy.truncate(kept);
+        for &node in fresh.iter().rev() {
+            let (action, args) = tree.action(node);
+            self.copy.push(CopiedAction {
+                serial: tree.serial(node),
+                action,
+                args: self.terms.len(),
+            });
+            self.terms.extend_from_slice(args);
+        }
+        self.lost = true;
+    }
+
+    /// The arguments of the `i`th copied action.
+    fn args(&self, i: usize) -> &[Term] {
+        let end = self.copy.get(i + 1).map_or(self.terms.len(), |c| c.args);
+        &self.terms[self.copy[i].args..end]
+    }
 }
 
 /// The search limits of one call (SPEC §9 opts).
@@ -97,7 +164,7 @@ pub struct Machine {
     depth: u64,
     choices: Vec<Choice>,
     steps: u64,
-    longest: NodeId,
+    longest: Longest,
     state: State,
     /// The arguments of the action being tried (reused from one action to the next).
     args: Vec<Term>,
@@ -119,6 +186,7 @@ impl Machine {
         limits: Limits,
     ) -> Machine {
         let env: Env = Rc::from(vec![None; frame_size]);
+        let start_depth = world.tree.borrow().depth(start);
         Machine {
             program,
             world,
@@ -128,7 +196,13 @@ impl Machine {
             depth: 0,
             choices: Vec::new(),
             steps: 0,
-            longest: start,
+            longest: Longest {
+                node: start,
+                depth: start_depth,
+                lost: false,
+                copy: Vec::new(),
+                terms: Vec::new(),
+            },
             state: State::Fresh,
             args: Vec::new(),
         }
@@ -139,8 +213,19 @@ impl Machine {
     }
 
     /// The longest situation reached so far (the first reached among equally long ones).
-    pub fn longest(&self) -> NodeId {
-        self.longest
+    /// When a backtrack dropped it, it is made again from its copied actions, as a new
+    /// branch of the tree.
+    pub fn longest(&mut self) -> NodeId {
+        if self.longest.lost {
+            let mut tree = self.world.tree.borrow_mut();
+            let mut node = ROOT;
+            for (i, copied) in self.longest.copy.iter().enumerate() {
+                node = tree.child(node, copied.action, self.longest.args(i));
+            }
+            self.longest.node = node;
+            self.longest.lost = false;
+        }
+        self.longest.node
     }
 
     /// How many primitive action statements the search has reached (SPEC §15 rule 25).
@@ -208,8 +293,10 @@ impl Machine {
     }
 
     fn push_choice(&mut self, cont: Cont, alternative: Alternative) {
+        let tree_len = self.world.tree.borrow().node_count();
         self.choices.push(Choice {
             node: self.node,
+            tree_len,
             depth: self.depth,
             cont,
             alternative,
@@ -219,6 +306,7 @@ impl Machine {
     /// Resumes the newest choice point with an alternative left; false when none has.
     fn backtrack(&mut self, host: &dyn Host) -> Result<bool> {
         while let Some(mut choice) = self.choices.pop() {
+            self.drop_nodes_from(choice.tree_len, host)?;
             self.node = choice.node;
             self.depth = choice.depth;
             match &mut choice.alternative {
@@ -252,6 +340,24 @@ impl Machine {
             }
         }
         Ok(false)
+    }
+
+    /// Drops the nodes from id `len` on, once everything that stands for one of them (the
+    /// longest situation, the fluent cursors, the host's situation tables) has moved off.
+    fn drop_nodes_from(&mut self, len: u32, host: &dyn Host) -> Result<()> {
+        {
+            let tree = self.world.tree.borrow();
+            if tree.node_count() <= len {
+                return Ok(());
+            }
+            if !self.longest.lost && self.longest.node >= len {
+                self.longest.copy_out(&tree);
+            }
+            self.world.fluents.forget_from(&tree, len)?;
+        }
+        host.forget_from(&self.world, len);
+        self.world.tree.borrow_mut().truncate(len);
+        Ok(())
     }
 
     /// A solver for a binding condition: the frame with `vars` unbound.
@@ -296,8 +402,11 @@ impl Machine {
                     }
                     let mut tree = self.world.tree.borrow_mut();
                     self.node = tree.child(self.node, *action, &self.args);
-                    if tree.depth(self.node) > tree.depth(self.longest) {
-                        self.longest = self.node;
+                    let depth = tree.depth(self.node);
+                    if depth > self.longest.depth {
+                        self.longest.node = self.node;
+                        self.longest.depth = depth;
+                        self.longest.lost = false;
                     }
                     return Ok(true);
                 }

@@ -9,7 +9,8 @@
 //! whose action has an effect on the fluent keeps an `Edit` against its parent's value:
 //! the slots it removed and the tuples it appended. Moving the cursor undoes edits up to the
 //! common ancestor and redoes them down to the target, so memory is the size of one value
-//! plus the size of the changes, and a run of n actions makes O(n) effect-axiom calls.
+//! plus the size of the changes at the nodes the search keeps (the edits of the nodes it
+//! drops on backtracking go with them), and a run of n actions makes O(n) effect-axiom calls.
 //! Invariant: the state reached at a node is the same whatever path the cursor took (undo is
 //! the exact reverse of redo, and slot numbers are reassigned identically), so an
 //! enumeration suspended at a slot can resume there after the cursor moved away and back.
@@ -21,7 +22,7 @@ use ahash::{AHashMap, AHashSet};
 
 use crate::ast::FluentId;
 use crate::error::{Error, Result};
-use crate::situation::NodeId;
+use crate::situation::{NodeId, Tree};
 use crate::term::{identical, Term, Tuple};
 use crate::world::{Host, World};
 
@@ -48,6 +49,16 @@ struct Cursor {
 struct Edit {
     removed: Box<[(u32, Tuple)]>,
     appended: Box<[Tuple]>,
+}
+
+impl Edit {
+    /// No change (allocates nothing): what a freed entry holds.
+    fn none() -> Edit {
+        Edit {
+            removed: Box::new([]),
+            appended: Box::new([]),
+        }
+    }
 }
 
 impl Cursor {
@@ -168,24 +179,87 @@ fn dedup(tuples: Vec<Tuple>) -> Vec<Tuple> {
         .collect()
 }
 
-/// Every edit computed, by node and fluent: the edits themselves in one list (one
-/// allocation for all of them, where a map of boxed edits took one each), the map holding
-/// their places in it.
-#[derive(Default)]
+/// No entry (the end of a chain).
+const NO_ENTRY: u32 = u32::MAX;
+
+/// One edit computed: the fluent, the edit, and the next entry of the same node's chain
+/// (or of the chain of free entries).
+struct EditEntry {
+    fluent: FluentId,
+    next: u32,
+    edit: Edit,
+}
+
+/// Every edit computed, by node: the entries are one list (one allocation for all of them),
+/// each node holding where its chain starts (usually one or two entries: a node's action
+/// changes few fluents). The entries of the nodes the search
+/// drops ([`FluentStore::forget_from`]) are chained as free and given to the next edits, so
+/// the list is as long as the most edits that were ever kept at once.
 struct Edits {
-    at: AHashMap<(NodeId, FluentId), u32>,
-    list: Vec<Edit>,
+    first: Vec<u32>,
+    entries: Vec<EditEntry>,
+    free: u32,
+}
+
+impl Default for Edits {
+    fn default() -> Edits {
+        Edits {
+            first: Vec::new(),
+            entries: Vec::new(),
+            free: NO_ENTRY,
+        }
+    }
 }
 
 impl Edits {
     fn get(&self, node: NodeId, fluent: FluentId) -> Option<&Edit> {
-        let i = *self.at.get(&(node, fluent))?;
-        self.list.get(i as usize)
+        let mut at = *self.first.get(node as usize)?;
+        while at != NO_ENTRY {
+            let entry = &self.entries[at as usize];
+            if entry.fluent == fluent {
+                return Some(&entry.edit);
+            }
+            at = entry.next;
+        }
+        None
     }
 
     fn insert(&mut self, node: NodeId, fluent: FluentId, edit: Edit) {
-        self.at.insert((node, fluent), self.list.len() as u32);
-        self.list.push(edit);
+        let node = node as usize;
+        if self.first.len() <= node {
+            self.first.resize(node + 1, NO_ENTRY);
+        }
+        let entry = EditEntry {
+            fluent,
+            next: self.first[node],
+            edit,
+        };
+        let at = if self.free == NO_ENTRY {
+            self.entries.push(entry);
+            (self.entries.len() - 1) as u32
+        } else {
+            let at = self.free;
+            self.free = self.entries[at as usize].next;
+            self.entries[at as usize] = entry;
+            at
+        };
+        self.first[node] = at;
+    }
+
+    /// Drops the edits of the nodes from id `len` on, their entries chained as free.
+    fn truncate(&mut self, len: NodeId) {
+        let len = (len as usize).min(self.first.len());
+        for first in self.first.drain(len..) {
+            let mut at = first;
+            while at != NO_ENTRY {
+                let entry = &mut self.entries[at as usize];
+                let next = entry.next;
+                entry.edit = Edit::none();
+                entry.next = self.free;
+                self.free = at;
+                at = next;
+            }
+        }
     }
 }
 
@@ -332,6 +406,38 @@ impl FluentStore {
         }
     }
 
+    /// Forgets every node from id `len` on, before the tree drops them: a cursor at such a
+    /// node is moved up to the deepest ancestor that stays (undoing the edits on the way,
+    /// as a later move would have), a kept copy made at one is no longer the host's, and
+    /// their edits are dropped. Runs no axiom.
+    pub fn forget_from(&self, tree: &Tree, len: NodeId) -> Result<()> {
+        let mut edits = self.edits.try_borrow_mut().map_err(|_| busy())?;
+        for (fluent, cell) in self.cursors.iter().enumerate() {
+            let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
+            let Some(mut node) = cursor.node else {
+                continue;
+            };
+            if node < len {
+                continue;
+            }
+            let fluent = fluent as FluentId;
+            while node >= len {
+                if let Some(edit) = edits.get(node, fluent) {
+                    cursor.undo(edit);
+                }
+                node = tree.parent(node);
+            }
+            cursor.node = Some(node);
+        }
+        for kept in &self.kept {
+            if kept.get().is_some_and(|node| node >= len) {
+                kept.set(None);
+            }
+        }
+        edits.truncate(len);
+        Ok(())
+    }
+
     /// Whether `tuple` is in the fluent's value at `node`.
     pub fn contains(
         &self,
@@ -437,5 +543,52 @@ mod tests {
         cursor.undo(&edit);
         assert_eq!(values(&cursor), vec![1, 2, 3, 4]);
         assert!(cursor.index.contains_key(&[Term::Int(3)][..]));
+    }
+
+    fn appending(i: i64) -> Edit {
+        Edit {
+            removed: Box::new([]),
+            appended: Box::new([tuple(i)]),
+        }
+    }
+
+    fn appended(edit: Option<&Edit>) -> Option<i64> {
+        match edit?.appended[..] {
+            [ref t] => match t[0] {
+                Term::Int(i) => Some(i),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn edits_of_dropped_nodes_go_and_their_entries_are_reused() {
+        let mut edits = Edits::default();
+        edits.insert(1, 0, appending(10));
+        edits.insert(1, 1, appending(11));
+        edits.insert(3, 0, appending(30));
+        edits.insert(2, 1, appending(21));
+        assert_eq!(appended(edits.get(1, 0)), Some(10));
+        assert_eq!(appended(edits.get(1, 1)), Some(11));
+        assert_eq!(appended(edits.get(2, 1)), Some(21));
+        assert!(edits.get(2, 0).is_none() && edits.get(4, 0).is_none());
+        edits.truncate(2);
+        assert!(edits.get(2, 1).is_none() && edits.get(3, 0).is_none());
+        assert_eq!(
+            appended(edits.get(1, 1)),
+            Some(11),
+            "a kept node keeps its edits"
+        );
+        // Node ids 2 and 3 are given again: their new edits take the freed entries.
+        edits.insert(3, 1, appending(31));
+        edits.insert(2, 0, appending(20));
+        edits.insert(2, 1, appending(22));
+        assert_eq!(edits.entries.len(), 5, "two entries reused, one new");
+        assert_eq!(appended(edits.get(3, 1)), Some(31));
+        assert!(edits.get(3, 0).is_none());
+        assert_eq!(appended(edits.get(2, 0)), Some(20));
+        assert_eq!(appended(edits.get(2, 1)), Some(22));
+        assert_eq!(appended(edits.get(1, 0)), Some(10));
     }
 }

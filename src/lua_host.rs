@@ -324,11 +324,12 @@ impl LuaHost {
         len: usize,
         node: NodeId,
     ) -> Result<usize> {
-        if from == node {
-            return Ok(len);
-        }
         let (keep, path) = {
             let tree = world.tree.borrow();
+            // A table moved off a dropped node (`forget_from`) still holds its entries.
+            if from == node && len == tree.depth(node) as usize {
+                return Ok(len);
+            }
             let common = tree.common_ancestor(from, node);
             (tree.depth(common) as usize, tree.path_down(common, node))
         };
@@ -387,7 +388,7 @@ impl LuaHost {
             sit.pinned += 1;
             (sit.table.clone(), sit.node, sit.len)
         };
-        if from != node {
+        if from != node || len != world.tree.borrow().depth(node) as usize {
             let len = self.move_table(lua, world, &table, from, len, node)?;
             let mut sits = self.sits.borrow_mut();
             sits[index].node = node;
@@ -701,6 +702,15 @@ impl Host for LuaHost {
             _ => false,
         };
         Ok((tuples, keep))
+    }
+
+    fn forget_from(&self, world: &World, len: NodeId) {
+        let tree = world.tree.borrow();
+        for sit in self.sits.borrow_mut().iter_mut() {
+            // Its entries up to the ancestor's depth are the ancestor's history; the rest go
+            // when the table is next moved.
+            sit.node = tree.kept_ancestor(sit.node, len);
+        }
     }
 }
 

@@ -3,8 +3,10 @@
 //! In: the actions of the `s` a call was given, then every action the search performs.
 //! Out: node ids that the search, the fluent store and the host's situation tables move
 //! between, and the action history of a node, oldest first. Invariant: node 0 is S0, a
-//! node's parent has a smaller id and depth one less, and nodes are never changed or freed
-//! while the tree lives (branches of the search share their common prefix).
+//! node's parent has a smaller id and depth one less, and a node is never changed (branches
+//! of the search share their common prefix). The search drops the nodes made after a choice
+//! point when it backtracks to it ([`Tree::truncate`]): ids past the kept ones are then
+//! given again, so a node is also known by its [`Tree::serial`], which never is.
 
 use crate::ast::ActionId;
 use crate::term::Term;
@@ -13,22 +15,26 @@ pub type NodeId = u32;
 
 pub const ROOT: NodeId = 0;
 
-/// A node's arguments are `terms[args..args + n_args]` of its tree: one list for every
-/// node's arguments, where a list per node took an allocation each (a long execution keeps
-/// every node: elevator(10000) has 40 002).
+/// A node's arguments are `terms[args..]` of its tree, up to where the next node's start:
+/// one list for every node's arguments, in the order of the nodes, where a list per node
+/// took an allocation each (a long execution keeps every node: elevator(10000) has 40 002).
+/// 24 bytes: `args` is a `u32` (4 billion terms would be 64 GiB, far past any memory this
+/// runs in) so that the serial costs no more than the argument count it replaced.
 #[derive(Debug)]
 struct Node {
     parent: NodeId,
     depth: u32,
     action: ActionId,
-    args: usize,
-    n_args: u32,
+    args: u32,
+    serial: u64,
 }
 
 #[derive(Debug)]
 pub struct Tree {
     nodes: Vec<Node>,
     terms: Vec<Term>,
+    /// The serial of the next node made.
+    next_serial: u64,
 }
 
 impl Default for Tree {
@@ -39,9 +45,10 @@ impl Default for Tree {
                 depth: 0,
                 action: 0,
                 args: 0,
-                n_args: 0,
+                serial: 0,
             }],
             terms: Vec::new(),
+            next_serial: 1,
         }
     }
 }
@@ -51,16 +58,47 @@ impl Tree {
     /// terms: SPEC §15 rule 4.)
     pub fn child(&mut self, parent: NodeId, action: ActionId, args: &[Term]) -> NodeId {
         let depth = self.nodes[parent as usize].depth + 1;
-        let start = self.terms.len();
+        let start = self.terms.len() as u32;
         self.terms.extend_from_slice(args);
         self.nodes.push(Node {
             parent,
             depth,
             action,
             args: start,
-            n_args: args.len() as u32,
+            serial: self.next_serial,
         });
+        self.next_serial += 1;
         (self.nodes.len() - 1) as NodeId
+    }
+
+    /// How many nodes there are: ids `0..node_count()`.
+    pub fn node_count(&self) -> u32 {
+        self.nodes.len() as u32
+    }
+
+    /// Drops every node from id `len` on (at least the root stays). The caller moves what
+    /// stands for such a node to an ancestor that stays first ([`Tree::kept_ancestor`]).
+    pub fn truncate(&mut self, len: u32) {
+        let len = len.max(1) as usize;
+        if let Some(first_dropped) = self.nodes.get(len) {
+            self.terms.truncate(first_dropped.args as usize);
+            self.nodes.truncate(len);
+        }
+    }
+
+    /// The deepest ancestor of `node` (or `node` itself) whose id is below `len`: what it
+    /// shares with every node that stays when the tree is truncated to `len`.
+    pub fn kept_ancestor(&self, mut node: NodeId, len: u32) -> NodeId {
+        while node >= len.max(1) {
+            node = self.parent(node);
+        }
+        node
+    }
+
+    /// A number that names `node` for the life of the tree: unlike ids, serials are never
+    /// given twice.
+    pub fn serial(&self, node: NodeId) -> u64 {
+        self.nodes[node as usize].serial
     }
 
     pub fn depth(&self, node: NodeId) -> u32 {
@@ -74,7 +112,11 @@ impl Tree {
     /// The action performed to reach `node` (not meaningful for the root).
     pub fn action(&self, node: NodeId) -> (ActionId, &[Term]) {
         let n = &self.nodes[node as usize];
-        (n.action, &self.terms[n.args..n.args + n.n_args as usize])
+        let end = self
+            .nodes
+            .get(node as usize + 1)
+            .map_or(self.terms.len(), |next| next.args as usize);
+        (n.action, &self.terms[n.args as usize..end])
     }
 
     /// The ancestor of `node` at `depth` (at most the node's own depth).
@@ -138,5 +180,33 @@ mod tests {
         assert_eq!(tree.action(a), (0, &[][..]));
         assert_eq!(tree.action(b), (0, &[Term::Int(2)][..]));
         assert_eq!(tree.action(c), (1, &[Term::Int(3), Term::Bool(true)][..]));
+    }
+
+    #[test]
+    fn a_node_takes_24_bytes() {
+        // A long execution keeps one per action: elevator(10000) peaks near its 32 MiB goal.
+        assert_eq!(std::mem::size_of::<Node>(), 24);
+    }
+
+    #[test]
+    fn truncating_drops_the_later_nodes_and_their_terms() {
+        let mut tree = Tree::default();
+        let a = tree.child(ROOT, 0, &[Term::Int(1)]);
+        let b = tree.child(a, 0, &[Term::Int(2)]);
+        let c = tree.child(b, 1, &[Term::Int(3), Term::Int(4)]);
+        let (serial_b, serial_c) = (tree.serial(b), tree.serial(c));
+        assert_eq!(tree.kept_ancestor(c, b), a);
+        assert_eq!(tree.kept_ancestor(a, b), a);
+        tree.truncate(b);
+        assert_eq!(tree.node_count(), 2);
+        assert_eq!(tree.terms.len(), 1);
+        // The id of b is given again, to a node with another serial and its own arguments.
+        let d = tree.child(a, 1, &[Term::Int(5)]);
+        assert_eq!(d, b);
+        assert!(tree.serial(d) != serial_b && tree.serial(d) != serial_c);
+        assert_eq!(tree.action(d), (1, &[Term::Int(5)][..]));
+        assert_eq!(tree.history(d), vec![a, d]);
+        tree.truncate(0);
+        assert_eq!(tree.node_count(), 1, "the root stays");
     }
 }

@@ -47,6 +47,9 @@ pub trait Host {
         node: NodeId,
         reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
     ) -> Result<(Vec<Tuple>, bool)>;
+    /// The tree is about to drop every node from id `len` on: what the host holds for such
+    /// a node (a situation table) must stand for one that stays. Runs no Lua code.
+    fn forget_from(&self, world: &World, len: NodeId);
 }
 
 pub struct World {

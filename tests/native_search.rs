@@ -96,6 +96,31 @@ fn failure_returns_the_longest_situation_reached_first() -> mlua::Result<()> {
     Ok(())
 }
 
+/// The longest situation is kept when a backtrack drops its nodes (the search keeps only
+/// its current path and its choice points): its actions are copied out, sharing an earlier
+/// copy's prefix of the same nodes, and the situation given to `Do` comes first.
+#[test]
+fn failure_returns_the_longest_situation_after_its_nodes_were_dropped() -> mlua::Result<()> {
+    let lua = elevator()?;
+    // Inner choice: `open` (depth 3) is the longest, dropped when the inner choice takes
+    // its second branch; `up(9) close` (depth 4) then is, dropped with the first `close`
+    // when the outer choice takes its second branch, which fails at once. The copy keeps
+    // `open close` (the same nodes) and not the dropped `open` at depth 3.
+    let program = r##"{{"#", {{"close"}, {"#", {{"open"}, {"?", false}}, {{"up", {"9"}}, {"close"}, {"?", false}}}}, {{"?", false}}}}"##;
+    let (trace, failure): (String, bool) = eval(
+        &lua,
+        &format!("local s, f = Do({program}, {{{{\"open\", {{}}}}}}) return trace(s), f"),
+    )?;
+    assert_eq!((trace.as_str(), failure), ("open close up(9) close", true));
+    // Equally long situations: the first one reached stays the answer after both are dropped.
+    let (trace, failure) = run_do(
+        &lua,
+        r##"{{"#", {{"#", {{"close"}, {"?", false}}, {{"open"}, {"?", false}}}}, {{"?", false}}}}"##,
+    )?;
+    assert_eq!((trace.as_str(), failure), ("close", true));
+    Ok(())
+}
+
 #[test]
 fn max_steps_counts_every_reach_of_an_action() -> mlua::Result<()> {
     let lua = elevator()?;
