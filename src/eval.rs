@@ -12,7 +12,6 @@
 
 use std::rc::Rc;
 
-use crate::ast::ActionId;
 use crate::ast::{Program, Stmt, StmtId};
 use crate::error::{Error, Result};
 use crate::formula::{check, Bindings, Ctx, Solver};
@@ -80,63 +79,51 @@ struct Choice {
 }
 
 /// The longest situation reached (the first reached among equally long ones), for the
-/// failure diagnostic. A backtrack may drop its node: its actions are copied out first,
-/// reusing what an earlier copy holds of the same nodes (known by serial).
+/// failure diagnostic. A backtrack may drop its node: its actions are copied out first into
+/// a tree of one path, reusing what an earlier copy holds of the same nodes (known by
+/// serial).
 struct Longest {
     node: NodeId,
-    depth: u32,
-    /// The node was dropped: `copy` holds its actions, oldest first.
+    /// The node was dropped: `path` holds its actions (node `d` of `path` is the one at depth
+    /// `d`), `serials[d - 1]` the serial that node had in the search's tree.
     lost: bool,
-    copy: Vec<CopiedAction>,
-    /// The copied actions' arguments, one after another.
-    terms: Vec<Term>,
-}
-
-struct CopiedAction {
-    serial: u64,
-    action: ActionId,
-    /// Where its arguments start in `Longest::terms` (they end where the next one's start).
-    args: usize,
+    /// Made at the first copy (most calls never drop their longest situation).
+    path: Option<Tree>,
+    serials: Vec<u64>,
 }
 
 impl Longest {
+    fn depth(&self, tree: &Tree) -> u32 {
+        if self.lost {
+            self.serials.len() as u32
+        } else {
+            tree.depth(self.node)
+        }
+    }
+
     /// Copies the actions of `node` out of the tree (before it drops the node).
     fn copy_out(&mut self, tree: &Tree) {
         let mut fresh = Vec::new();
         let mut node = self.node;
         while node != ROOT {
             let depth = tree.depth(node) as usize;
-            if self
-                .copy
-                .get(depth - 1)
-                .is_some_and(|c| c.serial == tree.serial(node))
-            {
+            if self.serials.get(depth - 1) == Some(&tree.serial(node)) {
                 break;
             }
             fresh.push(node);
             node = tree.parent(node);
         }
-        let kept = tree.depth(node) as usize;
-        if let Some(first_replaced) = self.copy.get(kept) {
-            self.terms.truncate(first_replaced.args);
-        }
-        self.copy.truncate(kept);
+        let kept = tree.depth(node);
+        let path = self.path.get_or_insert_with(Tree::default);
+        path.truncate(kept + 1);
+        self.serials.truncate(kept as usize);
+        let mut last = kept as NodeId;
         for &node in fresh.iter().rev() {
             let (action, args) = tree.action(node);
-            self.copy.push(CopiedAction {
-                serial: tree.serial(node),
-                action,
-                args: self.terms.len(),
-            });
-            self.terms.extend_from_slice(args);
+            last = path.child(last, action, args);
+            self.serials.push(tree.serial(node));
         }
         self.lost = true;
-    }
-
-    /// The arguments of the `i`th copied action.
-    fn args(&self, i: usize) -> &[Term] {
-        let end = self.copy.get(i + 1).map_or(self.terms.len(), |c| c.args);
-        &self.terms[self.copy[i].args..end]
     }
 }
 
@@ -186,7 +173,6 @@ impl Machine {
         limits: Limits,
     ) -> Machine {
         let env: Env = Rc::from(vec![None; frame_size]);
-        let start_depth = world.tree.borrow().depth(start);
         Machine {
             program,
             world,
@@ -198,10 +184,9 @@ impl Machine {
             steps: 0,
             longest: Longest {
                 node: start,
-                depth: start_depth,
                 lost: false,
-                copy: Vec::new(),
-                terms: Vec::new(),
+                path: None,
+                serials: Vec::new(),
             },
             state: State::Fresh,
             args: Vec::new(),
@@ -216,11 +201,12 @@ impl Machine {
     /// When a backtrack dropped it, it is made again from its copied actions, as a new
     /// branch of the tree.
     pub fn longest(&mut self) -> NodeId {
-        if self.longest.lost {
+        if let (true, Some(path)) = (self.longest.lost, &self.longest.path) {
             let mut tree = self.world.tree.borrow_mut();
             let mut node = ROOT;
-            for (i, copied) in self.longest.copy.iter().enumerate() {
-                node = tree.child(node, copied.action, self.longest.args(i));
+            for copied in 1..path.node_count() {
+                let (action, args) = path.action(copied);
+                node = tree.child(node, action, args);
             }
             self.longest.node = node;
             self.longest.lost = false;
@@ -402,10 +388,8 @@ impl Machine {
                     }
                     let mut tree = self.world.tree.borrow_mut();
                     self.node = tree.child(self.node, *action, &self.args);
-                    let depth = tree.depth(self.node);
-                    if depth > self.longest.depth {
+                    if tree.depth(self.node) > self.longest.depth(&tree) {
                         self.longest.node = self.node;
-                        self.longest.depth = depth;
                         self.longest.lost = false;
                     }
                     return Ok(true);

@@ -192,9 +192,9 @@ struct EditEntry {
 
 /// Every edit computed, by node: the entries are one list (one allocation for all of them),
 /// each node holding where its chain starts (usually one or two entries: a node's action
-/// changes few fluents). The entries of the nodes the search
-/// drops ([`FluentStore::forget_from`]) are chained as free and given to the next edits, so
-/// the list is as long as the most edits that were ever kept at once.
+/// changes few fluents). The entries of the nodes the search drops
+/// ([`FluentStore::forget_from`]) are chained as free and given to the next edits, so the
+/// list is as long as the most edits that were ever kept at once.
 struct Edits {
     first: Vec<u32>,
     entries: Vec<EditEntry>,

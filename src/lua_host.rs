@@ -388,12 +388,10 @@ impl LuaHost {
             sit.pinned += 1;
             (sit.table.clone(), sit.node, sit.len)
         };
-        if from != node || len != world.tree.borrow().depth(node) as usize {
-            let len = self.move_table(lua, world, &table, from, len, node)?;
-            let mut sits = self.sits.borrow_mut();
-            sits[index].node = node;
-            sits[index].len = len;
-        }
+        let len = self.move_table(lua, world, &table, from, len, node)?;
+        let mut sits = self.sits.borrow_mut();
+        sits[index].node = node;
+        sits[index].len = len;
         Ok(index)
     }
 
