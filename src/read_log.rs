@@ -3,11 +3,11 @@
 //! read has changed, and reuse the lowering (SPEC §2 re-reads the domain at every call).
 //!
 //! In: each raw read (`rawget`, raw length, a `next` walk) and each ordinary read of `env`
-//! that `lower.rs` makes while a [`Recording`] is active. Out: the list of [`Read`]s, each
-//! with what it saw. Invariant: every table read `lower.rs` makes during `read_domain` and
-//! `lower_all` goes through its reading functions (`raw`, `raw_field`, `raw_len`,
-//! `raw_pairs`, `env_get`), which [`note`] each read, so the log is complete: when every
-//! read gives again what it gave, the lowering would be the same.
+//! that `lower/` makes while a [`Recording`] is active. Out: the list of [`Read`]s, each
+//! with what it saw. Invariant: every table read `lower/` makes during `read_domain` and
+//! `lower_all` goes through the reading functions of `lower/read.rs` (`raw`, `raw_field`,
+//! `raw_len`, `raw_pairs`, `env_get`), which [`note`] each read, so the log is complete: when
+//! every read gives again what it gave, the lowering would be the same.
 
 use std::cell::RefCell;
 
