@@ -5,7 +5,7 @@
 //! lowers with a [`crate::read_log::Recording`] active; the reads it made (with what each saw) are
 //! kept as a flat Lua list, next to the lowered program and domain, under the program table
 //! and env of the call. The next call with the same program table and env replays the reads
-//! in one Lua function (`unchanged` in the helpers chunk of `api.rs`): when each read gives
+//! in one Lua function (`unchanged` in `api.lua`): when each read gives
 //! again what it gave (raw equality, the same number subtype, the same sign of zero), the
 //! lowering would be the same, and it is reused; otherwise the call lowers afresh.
 //!

@@ -70,7 +70,7 @@ pub struct Shared {
     helpers: std::cell::OnceCell<Rc<Helpers>>,
 }
 
-/// The Lua helpers through which axioms are called (api.rs's helper chunk), fetched once.
+/// The Lua helpers through which axioms are called (`api.lua`), fetched once.
 pub struct Helpers {
     pub message_of: Function,
     pub unchanged: Function,

@@ -604,8 +604,8 @@ pub fn retract_function(lua: &Lua) -> mlua::Result<mlua::Function> {
     unsafe { lua.create_c_function(retract_simple) }
 }
 
-/// The table part of the lowering cache's compiled check (`compile_unchanged` in api.rs's
-/// helper chunk), as a Lua C function of one list `{t1, c1, t2, c2, ...}`: returns nil when
+/// The table part of the lowering cache's compiled check (`compile_unchanged` in
+/// `api.lua`), as a Lua C function of one list `{t1, c1, t2, c2, ...}`: returns nil when
 /// one of the tables has a metatable now (the check's general loop decides then), false when
 /// one whose count `ci` is a number has another number of keys, true otherwise. One call
 /// instead of a `getmetatable` call per table and a `next` call per key.

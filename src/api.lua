@@ -1,0 +1,311 @@
+-- api.lua: the Lua half of the native module, loaded once per Lua state by api.rs's
+-- `register` with the Rust functions in `raw`. It holds the wrappers that raise the Rust
+-- functions' errors at the caller's position; `Set`, `Retract` and `Member` (SPEC §10, §15
+-- rule 30), which the domain's own Lua code calls element by element; and the helpers the
+-- Rust side calls (an axiom error's message, the lowering check and its compiled form, how
+-- many parameters an axiom can see). It returns the module table and the helpers table.
+-- Runs unchanged on Lua 5.1, 5.4 and LuaJIT.
+local raw = ...
+local error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next =
+  error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next
+local rawlen = rawlen or function(t) return #t end
+local retract_simple = raw.retract_simple
+local tables_unchanged = raw.tables_unchanged
+-- Raised when Lua had no memory left even for the message (api.rs, `message`): a constant,
+-- made when this chunk loads.
+local OUT_OF_MEMORY = "golog: not enough memory"
+local function wrap1(f)
+  return function(...)
+    local ok, a = f(...)
+    if not ok then error(a or OUT_OF_MEMORY, 2) end
+    return a
+  end
+end
+local M = {}
+M.Do = function(...)
+  local ok, a, b = raw.Do(...)
+  if not ok then error(a or OUT_OF_MEMORY, 2) end
+  return a, b
+end
+M.solutions = function(...)
+  local ok, step = raw.solutions(...)
+  if not ok then error(step or OUT_OF_MEMORY, 2) end
+  return function()
+    local ok2, s2 = step()
+    if not ok2 then error(s2 or OUT_OF_MEMORY, 2) end
+    return s2
+  end
+end
+M.holds = wrap1(raw.holds)
+M.has_fval = wrap1(raw.has_fval)
+
+-- Set, Retract, Member (SPEC §10, §15 rule 30) run in Lua: they are called from the
+-- domain's own Lua code, element by element, where a crossing into Rust would cost more
+-- than the work.
+local function describe(v)
+  if v ~= v then return "NaN" end
+  return type(v)
+end
+local function check_list(t, name)
+  local n = rawlen(t)
+  for i = 1, n do
+    if rawget(t, i) == nil then error("golog: " .. name .. "[" .. i .. "]: nil in a list", 3) end
+  end
+  return n
+end
+local function equal(a, b)
+  local ta, tb = type(a) == "table", type(b) == "table"
+  if not ta and not tb then return rawequal(a, b) end
+  if ta and tb then
+    local n = rawlen(a)
+    if rawlen(b) ~= n then return false end
+    for i = 1, n do
+      if not rawequal(rawget(a, i), rawget(b, i)) then return false end
+    end
+    return true
+  end
+  if ta then return rawlen(a) == 1 and rawequal(rawget(a, 1), b) end
+  return rawlen(b) == 1 and rawequal(rawget(b, 1), a)
+end
+function M.Set(list)
+  if type(list) ~= "table" then
+    error("golog: bad argument #1 to 'Set' (table expected, got " .. describe(list) .. ")", 2)
+  end
+  local n = check_list(list, "Set")
+  local set = {}
+  for i = 1, n do
+    local v = rawget(list, i)
+    if v ~= v then error("golog: Set[" .. i .. "]: NaN cannot be a set element", 2) end
+    set[v] = true
+  end
+  return set
+end
+function M.Retract(v, list)
+  if list == nil or list == false then return {} end
+  if type(list) ~= "table" then
+    error("golog: bad argument #2 to 'Retract' (table expected, got " .. describe(list) .. ")", 2)
+  end
+  -- x: the non-table that v is or holds alone; then an item equals v exactly when it is x
+  -- or a one-element table holding x (rule 30), and == on a non-table is raw.
+  local x, simple = v, type(v) ~= "table"
+  if not simple and rawlen(v) == 1 then
+    x = rawget(v, 1)
+    simple = type(x) ~= "table"
+  end
+  if simple and retract_simple then
+    -- The loop in Rust (raw_lua.rs): the first nil's index, or the list compacted.
+    local hole = retract_simple(list, x)
+    if hole then error("golog: Retract[" .. hole .. "]: nil in a list", 2) end
+    return list
+  end
+  local n = check_list(list, "Retract")
+  local kept = 0
+  if simple and getmetatable(list) == nil then
+    -- Without a metatable, indexing the list is raw; `item == x` is raw for a non-table x.
+    for i = 1, n do
+      local item = list[i]
+      local same = item == x
+      if not same and type(item) == "table" then
+        same = rawlen(item) == 1 and rawget(item, 1) == x
+      end
+      if not same then
+        kept = kept + 1
+        list[kept] = item
+      end
+    end
+    for i = kept + 1, n do list[i] = nil end
+    return list
+  end
+  for i = 1, n do
+    local item = rawget(list, i)
+    local same
+    if not simple then
+      same = equal(item, v)
+    elseif type(item) == "table" then
+      same = rawlen(item) == 1 and rawget(item, 1) == x
+    else
+      same = item == x
+    end
+    if not same then
+      kept = kept + 1
+      rawset(list, kept, item)
+    end
+  end
+  for i = kept + 1, n do rawset(list, i, nil) end
+  return list
+end
+function M.Member(v, list)
+  if list == nil or list == false then return false end
+  if type(list) ~= "table" then
+    error("golog: bad argument #2 to 'Member' (table expected, got " .. describe(list) .. ")", 2)
+  end
+  local n = check_list(list, "Member")
+  for i = 1, n do
+    if equal(rawget(list, i), v) then return true end
+  end
+  return false
+end
+
+local helpers = {}
+-- An axiom's error value as its message (LuaHost::call calls axioms with lua_pcall and
+-- this only for an error that is not a string).
+function helpers.message_of(r)
+  return tostring(r)
+end
+-- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
+-- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero (kind
+-- 4: any table will do, its contents are read again). A
+-- table without a metatable is read with plain indexing and #, which are raw then.
+local mtype = math.type or function() return nil end
+local function same_number(v, e)
+  return v == e and mtype(v) == mtype(e) and (v ~= 0 or 1 / v == 1 / e)
+end
+function helpers.unchanged(reads, env)
+  local n_env, i, n = reads[1], 2, reads.n
+  for _ = 1, n_env do
+    local v, e = env[reads[i]], reads[i + 1]
+    if not rawequal(v, e) then return false end
+    if type(v) == "number" and not same_number(v, e) then return false end
+    i = i + 2
+  end
+  while i <= n do
+    local t, len, count, gets = reads[i], reads[i + 1], reads[i + 2], reads[i + 3]
+    i = i + 4
+    local plain = getmetatable(t) == nil
+    if len and (plain and #t or rawlen(t)) ~= len then return false end
+    if count then
+      local c = 0
+      for _ in next, t do c = c + 1 end
+      if c ~= count then return false end
+    end
+    for _ = 1, gets do
+      local k, kind, e = reads[i], reads[i + 1], reads[i + 2]
+      i = i + 3
+      local v
+      if plain then v = t[k] else v = rawget(t, k) end
+      if kind == 1 then
+        -- e is a string, boolean, function or nil: ~= cannot call a metamethod.
+        if v ~= e then return false end
+      elseif kind == 2 then
+        if not rawequal(v, e) then return false end
+      elseif kind == 3 then
+        if not (type(v) == "number" and same_number(v, e)) then return false end
+      elseif type(v) ~= "table" then
+        return false
+      end
+    end
+  end
+  return true
+end
+-- How many arguments each of the axioms 1..n can see: its declared parameters, or -1 for
+-- a vararg or C function (or when the debug library cannot tell).
+local getinfo = debug and debug.getinfo
+function helpers.visible_params(axioms, n)
+  local counts = {}
+  for i = 1, n do
+    local info = getinfo and getinfo(axioms[i], "u")
+    if info and info.nparams and info.isvararg == false then
+      counts[i] = info.nparams
+    else
+      counts[i] = -1
+    end
+  end
+  return counts
+end
+-- The check `unchanged` makes, compiled for one list of reads: a Lua function(env) that
+-- returns true or false, or "slow" when one of the tables now has a metatable (then
+-- `unchanged` decides, raw). Straight-line code with the keys and lengths inlined runs
+-- several times faster than the loop. nil for lists too long to compile.
+local load_source = loadstring or load
+-- A key or expected value as Lua source: integers and short strings inline (the check reads
+-- them as constants), anything else as R[slot].
+local function literal(value, slot)
+  local kind = type(value)
+  if kind == "number" and value == math.floor(value) and value > -2 ^ 52 and value < 2 ^ 52
+      and (not math.type or math.type(value) == "integer") then
+    return string.format("%d", value)
+  elseif kind == "string" and #value <= 40 then
+    return string.format("%q", value)
+  elseif kind == "boolean" or kind == "nil" then
+    return tostring(value)
+  end
+  return "R[" .. slot .. "]"
+end
+function helpers.compile_unchanged(reads)
+  local n = reads.n
+  if n > 60000 then return nil end
+  -- ID: each table that a read expects, to the first slot holding it; `ID[v] ~= slot` is
+  -- then rawequal(v, R[slot]) without a call (indexing by a table key is by identity).
+  local ID = {}
+  local function id_check(value_source, slot)
+    local value = reads[slot]
+    if ID[value] == nil then ID[value] = slot end
+    return "if ID[" .. value_source .. "] ~= " .. ID[value] .. " then return false end\n"
+  end
+  local out, m = {}, 0
+  local function emit(text) m = m + 1; out[m] = text end
+  emit("local R, ID, TC, tables_unchanged, rawequal, getmetatable, next, type, same_number = ...\n")
+  emit("return function(env)\nlocal R, ID = R, ID\nlocal t, v\n")
+  local first = 2 + 2 * reads[1]
+  local i = first
+  -- The tables' metatables and key counts: in one C call where there is one (not on
+  -- LuaJIT, whose JIT compiles getmetatable and next but not a call of a C function).
+  local TC = tables_unchanged and {}
+  while i <= n do
+    if TC then
+      TC[#TC + 1] = reads[i]
+      TC[#TC + 1] = reads[i + 2]
+    else
+      emit("if getmetatable(R[" .. i .. "]) ~= nil then return 'slow' end\n")
+    end
+    i = i + 4 + 3 * reads[i + 3]
+  end
+  if TC then
+    emit("v = tables_unchanged(TC) if v == nil then return 'slow' elseif not v then return false end\n")
+  end
+  local k = 2
+  for _ = 1, reads[1] do
+    local e, kind = reads[k + 1], type(reads[k + 1])
+    local name = literal(reads[k], k)
+    if kind == "table" then
+      emit(id_check("env[" .. name .. "]", k + 1))
+    elseif kind == "string" or kind == "boolean" or kind == "nil" or kind == "function" then
+      -- ~= calls __eq only between two tables or two userdata: not with these.
+      emit("if env[" .. name .. "] ~= " .. literal(e, k + 1) .. " then return false end\n")
+    else
+      emit("v = env[" .. name .. "] if not rawequal(v, R[" .. (k + 1) .. "]) or (type(v) == 'number'"
+        .. " and not same_number(v, R[" .. (k + 1) .. "])) then return false end\n")
+    end
+    k = k + 2
+  end
+  i = first
+  while i <= n do
+    local len, count, gets = reads[i + 1], reads[i + 2], reads[i + 3]
+    emit("t = R[" .. i .. "]\n")
+    if len then emit("if #t ~= " .. len .. " then return false end\n") end
+    if count and not TC then
+      emit("v = 0 for _ in next, t do v = v + 1 end if v ~= " .. count .. " then return false end\n")
+    end
+    local g = i + 4
+    for _ = 1, gets do
+      local key, kind = literal(reads[g], g), reads[g + 1]
+      if kind == 1 then
+        emit("if t[" .. key .. "] ~= " .. literal(reads[g + 2], g + 2) .. " then return false end\n")
+      elseif kind == 2 then
+        emit(id_check("t[" .. key .. "]", g + 2))
+      elseif kind == 4 then
+        emit("if type(t[" .. key .. "]) ~= 'table' then return false end\n")
+      else
+        emit("v = t[" .. key .. "] if type(v) ~= 'number' or not same_number(v, R[" .. (g + 2)
+          .. "]) then return false end\n")
+      end
+      g = g + 3
+    end
+    i = g
+  end
+  emit("return true\nend\n")
+  local chunk = load_source(table.concat(out), "=golog lowering check")
+  if not chunk then return nil end
+  return chunk(reads, ID, TC, tables_unchanged, rawequal, getmetatable, next, type, same_number)
+end
+return M, helpers
