@@ -25,20 +25,19 @@ impl Lowerer<'_> {
         path: &str,
         depth: usize,
     ) -> Result<Lowered> {
-        if let Value::Boolean(b) = x {
-            return Ok((
-                self.program.push_formula(Formula::Const(*b), path),
-                Rc::from([]),
-            ));
-        }
-        let Value::Table(table) = x else {
-            return Err(Error::at(
-                path,
-                format!(
-                    "a formula or a list of formulas expected, got {}",
-                    describe(x)
-                ),
-            ));
+        let table = match x {
+            // A constant is a formula: `formula` lowers it.
+            Value::Boolean(_) => return self.formula(x, scope, path, depth),
+            Value::Table(table) => table,
+            _ => {
+                return Err(Error::at(
+                    path,
+                    format!(
+                        "a formula or a list of formulas expected, got {}",
+                        describe(x)
+                    ),
+                ))
+            }
         };
         if matches!(raw(table, 1)?, Value::String(_)) {
             return self.formula(x, scope, path, depth);
