@@ -41,7 +41,9 @@ M.has_fval = wrap1(raw.has_fval)
 
 -- Set, Retract, Member (SPEC §10, §15 rule 30) run in Lua: they are called from the
 -- domain's own Lua code, element by element, where a crossing into Rust would cost more
--- than the work.
+-- than the work. `equal` repeats the reference's `helper_equal` (lua/golog.lua) on
+-- purpose: the module carries no part of the reference, and the compat cases that call
+-- these helpers run on both backends to hold the two copies to the same results.
 local function describe(v)
   if v ~= v then return "NaN" end
   return type(v)
