@@ -13,7 +13,8 @@
 # memory (MiB, the whole process doing one run, median of RUNS processes, /usr/bin/time %M)
 # and the Poss and effect-axiom calls of one search (one more process,
 # benches/lua/runner.lua --count, untimed). The functions cell, median, host_dir are in
-# benches/lib.sh.
+# benches/lib.sh. After the table: the table read against the measurement issue's goals
+# (benches/goals.sh).
 set -u
 cd "$(dirname "$0")/.." || exit 2
 # shellcheck source=benches/lib.sh
@@ -119,6 +120,7 @@ for c in "${CASES[@]}"; do
 done
 
 {
+{
   (IFS='|'; echo "${header[*]}")
   printf '%s\n' "${rows[@]}"
 } | awk -F'|' '
@@ -141,5 +143,11 @@ echo "peak resident memory of a whole ${first_host} process (interpreter, domain
 echo "run, median of RUNS; Poss / effect calls = the native backend's calls in one search (paper_elevator:"
 echo "in one of its Do calls), from runner.lua --count (untimed). RUNS=$RUNS TIMEOUT=${TIMEOUT}s, $(nproc) cores,"
 echo "load average $load_before before, $(cut -d' ' -f1-3 /proc/loadavg) after; $(swipl --version 2>/dev/null | head -1)."
+} | tee "$tmp/table"
+# The table against the measurement issue's goals (benches/goals.sh), with the modules' sizes.
+modules=()
+for h in $HOSTS; do modules+=("target/modules/$(host_dir "$h")/golog.so"); done
+echo
+bash benches/goals.sh "${modules[@]}" <"$tmp/table"
 if [ -f "$tmp/failures" ]; then echo; echo "failures:"; cat "$tmp/failures"; fi
 exit $status

@@ -9,7 +9,8 @@
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit.
 #  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
-#  5. The benchmarks' smoke run: every workload at a small size, results checked, no timing.
+#  5. The benchmarks' smoke run: every workload at a small size, results checked, no timing;
+#     and benches/goals.sh, which reads a cross.sh table against the goals, on made-up tables.
 #  6. A short run of the lowering fuzz target (scripts/fuzz-smoke.sh), when cargo-fuzz is there.
 #
 # A stock interpreter or tool that is missing is reported as SKIPPED, never as passed; with
@@ -88,6 +89,7 @@ fi
 
 section "benchmarks smoke run"
 bash benches/smoke.sh
+bash benches/goals_test.sh
 
 section "fuzz smoke run (the lowering target, ${FUZZ_TIME:-60} s)"
 fuzz_log=$(mktemp)
