@@ -1942,6 +1942,47 @@ holey[3] = nil
 H.eq("a list with a hole at 3", rawlen(holey), 4)
 H.fails("Retract hole after a match", {"Retract[3]", "nil in a list"}, Retract, "a", holey)
 H.eq("Retract hole: list unchanged", table.concat({holey[1], holey[2], tostring(holey[3]), holey[4]}, " "), "a b nil a")
+-- A nil after more elements to remove than the loop holds to undo with (16), and right after
+-- the 16th: the error names it, and every element is back where it was.
+local function alternating(n, hole)
+  local t = {}
+  for i = 1, n do t[i] = (i % 2 == 0) and {"x"} or i end
+  t[hole] = nil
+  local copy = {}
+  for i = 1, n do copy[i] = t[i] end
+  return t, copy
+end
+local function same_elements(t, copy, n)
+  for i = 1, n do if rawget(t, i) ~= copy[i] then return "differs at " .. i end end
+  return "same"
+end
+for _, hole in ipairs({33, 35, 37, 39}) do
+  local long, copy = alternating(40, hole)
+  H.fails("Retract hole after many matches " .. hole, {"Retract[" .. hole .. "]", "nil in a list"}, Retract, "x", long)
+  H.eq("Retract hole after many matches: list unchanged " .. hole, same_elements(long, copy, 40), "same")
+end
+local sixteen = {}
+for i = 1, 16 do sixteen[i] = "x" end
+sixteen[17], sixteen[18] = "y", "z"
+sixteen[17] = nil
+H.fails("Retract hole after 16 matches", {"Retract[17]", "nil in a list"}, Retract, "x", sixteen)
+H.eq("Retract hole after 16 matches: unchanged", sixteen[1] == "x" and sixteen[16] == "x" and sixteen[18] == "z", true)
+-- With no nil, the many removed go and the rest keep their order.
+local long = alternating(41, 42)
+Retract("x", long)
+H.eq("Retract many matches", rawlen(long) == 21 and long[1] == 1 and long[11] == 21 and long[21] == 41 and long[22] == nil, true)
+-- Numbers are equal by value, as == says (1 == 1.0), and what stays keeps its subtype.
+local numbers = {1.0, {1.0}, 1, "1", 2, {1}, 3.5, {1, 2}, 2.0}
+Retract(1, numbers)
+H.eq("Retract numbers: count", rawlen(numbers), 5)
+H.eq("Retract numbers: kept", numbers[1] == "1" and numbers[2] == 2 and numbers[3] == 3.5 and rawlen(numbers[4]) == 2 and numbers[5] == 2, true)
+if math.type then H.eq("Retract numbers: subtype", math.type(numbers[5]), "float") end
+local floats = {3.5, {3.5}, 3, "3.5"}
+Retract(3.5, floats)
+H.eq("Retract a float", rawlen(floats) == 2 and floats[1] == 3 and floats[2] == "3.5", true)
+local big = {2^63, 9007199254740993, math.maxinteger or 1}
+Retract(2^63, big)
+H.eq("Retract 2^63 (a float)", rawlen(big), 2)
 H.eq("Member false list", Member(1, false), false)
 "###
 );
