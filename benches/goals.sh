@@ -16,15 +16,17 @@ awk -F'|' -v modules="$*" '
 function trim(s) { gsub(/^ +| +$/, "", s); return s }
 function is_num(s) { return s ~ /^[0-9]+(\.[0-9]+)?$/ }
 function times(r) { return r >= 10 ? sprintf("%.0fx", r) : sprintf("%.2gx", r) }
+# how(r): "Nx faster", or "Nx slower" below 1.
+function how(r) { return r >= 1 ? times(r) " faster" : times(1 / r) " slower" }
 function verdict(ok) { return ok ? "met" : "NOT MET" }
 # faster(who, slow, fast, goal): how many times faster native (`fast`) is than `who`
 # (`slow`), against goal; a "timeout" for `slow` gives a lower bound (TIMEOUT / fast).
 function faster(who, slow, fast, goal,    r) {
   if (!is_num(fast)) return "native " (fast == "" ? "missing" : fast) ": not in this table"
-  if (is_num(slow)) { r = slow / fast; return times(r) " faster: " verdict(r >= goal) }
+  if (is_num(slow)) { r = slow / fast; return how(r) ": " verdict(r >= goal) }
   if (slow == "timeout" && timeout != "") {
     r = timeout / fast
-    return "at least " times(r) " faster (" who " passed the " timeout " s timeout): " (r >= goal ? "met" : "not decided")
+    return "at least " how(r) " (" who " passed the " timeout " s timeout): " (r >= goal ? "met" : "not decided")
   }
   return who " " (slow == "" ? "missing" : slow) ": not in this table"
 }

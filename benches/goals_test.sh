@@ -68,6 +68,7 @@ cat >"$tmp/b.txt" <<'EOF'
 | elevator/first/10   | 0.0002  | 0.0002    | 0.02       | 0.0036     | 0.00013       | 21x       | 0.037x     | 0.75x        | 3.9             | 43 / 20             |
 | elevator/first/100  | 0.07    | 0.07      | 0.09       | 1.8        | 0.0012        | 26x       | 0.00069x   | 0.018x       | 4.2             | 403 / 201           |
 | elevator/first/1000 | timeout | timeout   | timeout    | timeout    | 0.1           | -         | -          | -            | 6.3             | 4003 / 2000         |
+| queens/first/20     | 12.0    | 12.0      | 12.1       | timeout    | 15.0          | -         | -          | 1.25x        | 4.1             | 3992510 / 199634    |
 
 times in seconds: ... RUNS=1 TIMEOUT=60s, 2 cores,
 EOF
@@ -76,6 +77,8 @@ expect "a lower bound below the goal does not decide" "$tmp/b.out" \
   "- elevator(1000), native >= 1000x faster than SWI-Prolog, lua5.4: at least 600x faster (SWI-Prolog passed the 60 s timeout): not decided"
 expect "a count off the line" "$tmp/b.out" \
   "- Poss and effect calls linear in F, 3 sizes from F = 10 to 1000: Poss 4F+3, effects 2F+0, a size off the line: NOT MET"
+expect "slower is said so" "$tmp/b.out" \
+  "- queens(20) first solution, native >= 20x faster than SWI-Prolog, lua5.4: 1.2x slower: NOT MET"
 expect "a case not run" "$tmp/b.out" \
   "- one paper-elevator Do under 20 us, lua5.4: not in this table"
 expect "no module given" "$tmp/b.out" \
