@@ -119,6 +119,8 @@ for c in "${CASES[@]}"; do
   echo "done: $name" >&2
 done
 
+# The table (the header and rows, aligned by awk) and the lines under it, printed and kept
+# for goals.sh below.
 {
 {
   (IFS='|'; echo "${header[*]}")
