@@ -55,9 +55,9 @@ fi
 rm -f "$unoptimized_log"
 
 for host in lua51 luajit; do
-  section "differential property tests and running out of memory (embedded $host)"
+  section "differential property tests, running out of memory and the lowering cache (embedded $host)"
   PROPTEST_CASES="${PROPTEST_CASES:-500}" cargo test --no-default-features \
-    --features "$host,vendored" --test differential --test native_memory
+    --features "$host,vendored" --test differential --test native_memory --test native_lowering_cache
 done
 
 for host in lua51 lua54 luajit; do

@@ -2,15 +2,14 @@
 -- `register` with the Rust functions in `raw`. It holds the wrappers that raise the Rust
 -- functions' errors at the caller's position; `Set`, `Retract` and `Member` (SPEC §10, §15
 -- rule 30), which the domain's own Lua code calls element by element; and the helpers the
--- Rust side calls (an axiom error's message, the lowering check and its compiled form, how
--- many parameters an axiom can see). It returns the module table and the helpers table.
+-- Rust side calls (an axiom error's message, the lowering check's Lua loop and, for LuaJIT,
+-- its compiled form, how many parameters an axiom can see). It returns the module table and the helpers table.
 -- Runs unchanged on Lua 5.1, 5.4 and LuaJIT.
 local raw = ...
 local error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next =
   error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next
 local rawlen = rawlen or function(t) return #t end
 local retract_simple = raw.retract_simple
-local tables_unchanged = raw.tables_unchanged
 -- Raised when Lua had no memory left even for the message (api.rs, `message`): a constant,
 -- made when this chunk loads.
 local OUT_OF_MEMORY = "golog: not enough memory"
@@ -156,8 +155,9 @@ function helpers.message_of(r)
 end
 -- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
 -- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero (kind
--- 4: any table will do, its contents are read again). A
--- table without a metatable is read with plain indexing and #, which are raw then.
+-- 4: any table will do, its contents are read again). lowering_cache.rs, `Check`: when
+-- this loop decides, and what does otherwise. A table without a metatable is read with
+-- plain indexing and #, which are raw then.
 local mtype = math.type or function() return nil end
 local function same_number(v, e)
   return v == e and mtype(v) == mtype(e) and (v ~= 0 or 1 / v == 1 / e)
@@ -217,7 +217,9 @@ end
 -- The check `unchanged` makes, compiled for one list of reads: a Lua function(env) that
 -- returns true or false, or "slow" when one of the tables now has a metatable (then
 -- `unchanged` decides, raw). Straight-line code with the keys and lengths inlined runs
--- several times faster than the loop. nil for lists too long to compile.
+-- several times faster than the loop. nil for lists too long to compile. Used on LuaJIT,
+-- whose JIT compiles it (lowering_cache.rs, `Check`; the other hosts replay the reads in
+-- Rust).
 local load_source = loadstring or load
 -- A key or expected value as Lua source: integers and short strings inline (the check reads
 -- them as constants), anything else as R[slot].
@@ -246,24 +248,14 @@ function helpers.compile_unchanged(reads)
   end
   local out, m = {}, 0
   local function emit(text) m = m + 1; out[m] = text end
-  emit("local R, ID, TC, tables_unchanged, rawequal, getmetatable, next, type, same_number = ...\n")
+  emit("local R, ID, rawequal, getmetatable, next, type, same_number = ...\n")
   emit("return function(env)\nlocal R, ID = R, ID\nlocal t, v\n")
   local first = 2 + 2 * reads[1]
   local i = first
-  -- The tables' metatables and key counts: in one C call where there is one (not on
-  -- LuaJIT, whose JIT compiles getmetatable and next but not a call of a C function).
-  local TC = tables_unchanged and {}
+  -- The tables' metatables first: a table with one now is read raw by `unchanged`.
   while i <= n do
-    if TC then
-      TC[#TC + 1] = reads[i]
-      TC[#TC + 1] = reads[i + 2]
-    else
-      emit("if getmetatable(R[" .. i .. "]) ~= nil then return 'slow' end\n")
-    end
+    emit("if getmetatable(R[" .. i .. "]) ~= nil then return 'slow' end\n")
     i = i + 4 + 3 * reads[i + 3]
-  end
-  if TC then
-    emit("v = tables_unchanged(TC) if v == nil then return 'slow' elseif not v then return false end\n")
   end
   local k = 2
   for _ = 1, reads[1] do
@@ -285,7 +277,7 @@ function helpers.compile_unchanged(reads)
     local len, count, gets = reads[i + 1], reads[i + 2], reads[i + 3]
     emit("t = R[" .. i .. "]\n")
     if len then emit("if #t ~= " .. len .. " then return false end\n") end
-    if count and not TC then
+    if count then
       emit("v = 0 for _ in next, t do v = v + 1 end if v ~= " .. count .. " then return false end\n")
     end
     local g = i + 4
@@ -308,6 +300,6 @@ function helpers.compile_unchanged(reads)
   emit("return true\nend\n")
   local chunk = load_source(table.concat(out), "=golog lowering check")
   if not chunk then return nil end
-  return chunk(reads, ID, TC, tables_unchanged, rawequal, getmetatable, next, type, same_number)
+  return chunk(reads, ID, rawequal, getmetatable, next, type, same_number)
 end
 return M, helpers

@@ -523,10 +523,6 @@ pub fn register(lua: &Lua) -> mlua::Result<Table> {
     // it cannot compile); benches/README.md, "Where the time goes".
     if !cfg!(feature = "luajit") {
         raw.raw_set("retract_simple", crate::raw_lua::retract_function(lua)?)?;
-        raw.raw_set(
-            "tables_unchanged",
-            crate::raw_lua::tables_unchanged_function(lua)?,
-        )?;
     }
     let (module, helpers): (Table, Table) = lua.load(WRAPPERS).set_name("=golog").call(raw)?;
     lua.set_named_registry_value("golog.helpers", helpers)?;

@@ -4,10 +4,10 @@
 //! robot's control loop calls `Do` with the same program and domain over and over. A call
 //! lowers with a [`crate::read_log::Recording`] active; the reads it made (with what each saw) are
 //! kept as a flat Lua list, next to the lowered program and domain, under the program table
-//! and env of the call. The next call with the same program table and env replays the reads
-//! in one Lua function (`unchanged` in `api.lua`): when each read gives
-//! again what it gave (raw equality, the same number subtype, the same sign of zero), the
-//! lowering would be the same, and it is reused; otherwise the call lowers afresh.
+//! and env of the call. The next call with the same program table and env replays the reads:
+//! when each read gives again what it gave (raw equality, the same number subtype, the same
+//! sign of zero), the lowering would be the same, and it is reused; otherwise the call lowers
+//! afresh. See [`Check`] for how the reads are replayed on each host.
 //!
 //! In: the reads of one lowering and its result. Out: that result again, or nothing. A
 //! table-valued `initially` is not part of what is reused: its contents are read again at
@@ -15,16 +15,18 @@
 //! at most [`CAPACITY`] of them, the most recently used first.
 
 use std::cell::RefCell;
+use std::os::raw::c_int;
 use std::rc::Rc;
 
 use ahash::{AHashMap, AHashSet};
-use mlua::{Function, Lua, Table, Value};
+use mlua::{ffi, Function, Lua, Table, Value};
 
 use crate::ast::{Program, StmtId};
 use crate::domain::{Domain, Initially};
 use crate::error::Result;
 use crate::lower::initial_value;
 use crate::lua_host::{host_error as host, Helpers};
+use crate::raw_lua::{reads_unchanged, CheckStep, Expected};
 use crate::read_log::{Key, Read};
 use crate::term::{identical, Interner};
 
@@ -56,15 +58,26 @@ struct Entry {
     lowered: Lowered,
 }
 
-/// How an entry's reads are checked: by the `unchanged` loop until the entry has been
-/// reused twice, then by a Lua function compiled for them (`compile_unchanged`), so that a
-/// domain that changes at every call does not pay for compiling.
+/// How an entry's reads are replayed.
+///
+/// On Lua 5.1 and 5.4, in one pass over the C API (`raw_lua::reads_unchanged`), with the reads
+/// as steps over the flat list: 0.92x the instructions of a paper-elevator `Do` against the
+/// compiled Lua function below (benches/README.md, "Where the time goes"). On LuaJIT, whose
+/// JIT compiles Lua code but not the C API's calls, the C pass takes 1.09x: there the reads
+/// are replayed by the `unchanged` loop of `api.lua` until the entry has been reused twice,
+/// then by a straight-line Lua function compiled for them (`compile_unchanged`), so that a
+/// domain that changes at every call does not pay for compiling. On every host, while env has
+/// a metatable (whose `__index` ordinary indexing may run), the `unchanged` loop decides.
 #[derive(Clone)]
 enum Check {
+    Native(Rc<[CheckStep]>),
     Interpreted { hits: u32 },
     Compiled(Function),
     Uncompilable,
 }
+
+/// Whether entries are checked by the native pass (see [`Check`]).
+const NATIVE_CHECK: bool = !cfg!(feature = "luajit");
 
 #[derive(Default)]
 pub struct LoweringCache {
@@ -96,14 +109,15 @@ impl LoweringCache {
         };
         // Replaying may run env's metamethods, which may call back into golog: no borrow
         // of the entries is held here.
-        let compiled = match &check {
+        let decided = match &check {
+            Check::Native(steps) => reads_unchanged(lua, &reads, env, steps),
             Check::Compiled(f) => match f.call::<Value>(env.clone()).map_err(host)? {
                 Value::Boolean(same) => Some(same),
                 _ => None, // a table has a metatable now: the general check decides
             },
             _ => None,
         };
-        let same = match compiled {
+        let same = match decided {
             Some(same) => same,
             None => helpers
                 .unchanged
@@ -153,7 +167,7 @@ impl LoweringCache {
         reads: Vec<Read>,
         lowered: Lowered,
     ) -> Result<()> {
-        let reads = encode(lua, reads)?;
+        let (reads, steps) = encode(lua, reads)?;
         let mut entries = self.entries.borrow_mut();
         entries.retain(|e| {
             e.program.to_pointer() != program.to_pointer() || e.env.to_pointer() != env.to_pointer()
@@ -164,7 +178,11 @@ impl LoweringCache {
                 program,
                 env,
                 reads,
-                check: Check::Interpreted { hits: 0 },
+                check: if NATIVE_CHECK {
+                    Check::Native(steps.into())
+                } else {
+                    Check::Interpreted { hits: 0 }
+                },
                 lowered,
             },
         );
@@ -218,7 +236,8 @@ struct TableReads {
 /// reads have no side effects, so their order does not matter; env reads keep theirs):
 /// `n_env, (name, value) * n_env`, then per table `table, len or false, count or false,
 /// n_gets, (key, kind, value) * n_gets`. `n` holds the list's length (values may be nil).
-fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
+/// With it, the same reads as steps over its slots for `raw_lua::reads_unchanged`.
+fn encode(lua: &Lua, reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
     let mut envs: Vec<(String, Value)> = Vec::new();
     let mut seen_env: AHashSet<String> = AHashSet::default();
     let mut groups: Vec<TableReads> = Vec::new();
@@ -296,10 +315,13 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
     }
     let size = 1 + envs.len() * 2 + groups.iter().map(|g| 4 + g.gets.len() * 3).sum::<usize>();
     let list = lua.create_table_with_capacity(size, 1).map_err(host)?;
+    let mut steps = Vec::with_capacity(size);
     let mut n = 0usize;
-    let mut push = |v: Value| -> Result<()> {
+    // Pushes a value and gives its slot (at most a few thousand: MAX_READS reads).
+    let mut push = |v: Value| -> Result<c_int> {
         n += 1;
-        list.raw_set(n, v).map_err(host)
+        list.raw_set(n, v).map_err(host)?;
+        Ok(n as c_int)
     };
     let count_or_false = |c: Option<usize>| match c {
         Some(c) => Value::Integer(c as i64),
@@ -307,20 +329,57 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<Table> {
     };
     push(Value::Integer(envs.len() as i64))?;
     for (name, value) in envs {
-        push(Value::String(lua.create_string(&name).map_err(host)?))?;
+        let slot = push(Value::String(lua.create_string(&name).map_err(host)?))?;
+        steps.push(CheckStep::Env(slot, expected(&value, 1)));
         push(value)?;
     }
     for g in groups {
-        push(Value::Table(g.table))?;
+        steps.push(CheckStep::Table(push(Value::Table(g.table))?));
+        if let Some(len) = g.len {
+            steps.push(CheckStep::Len(len));
+        }
+        if let Some(count) = g.count {
+            steps.push(CheckStep::Count(count));
+        }
         push(count_or_false(g.len))?;
         push(count_or_false(g.count))?;
         push(Value::Integer(g.gets.len() as i64))?;
         for (key, kind, value) in g.gets {
-            push(key)?;
+            let expected = expected(&value, kind);
+            let index = match key {
+                Value::Integer(i) => c_int::try_from(i).ok().filter(|&i| i >= 1),
+                _ => None,
+            };
+            let slot = push(key)?;
+            steps.push(match index {
+                Some(i) => CheckStep::Index(i, expected),
+                None => CheckStep::Key(slot, expected),
+            });
             push(Value::Integer(kind))?;
             push(value)?;
         }
     }
     list.raw_set("n", n).map_err(host)?;
-    Ok(list)
+    Ok((list, steps))
+}
+
+/// What a read that gave `value` (of `kind`, as in `TableReads::gets`) must give again.
+fn expected(value: &Value, kind: i64) -> Expected {
+    if kind == 4 {
+        return Expected::AnyTable;
+    }
+    let object = |lua_type| Expected::Object(lua_type, value.to_pointer() as usize);
+    match value {
+        Value::Nil => Expected::Nil,
+        Value::Boolean(b) => Expected::Boolean(*b),
+        Value::Integer(i) => Expected::Integer(*i),
+        Value::Number(f) => Expected::Float(f.to_bits()),
+        Value::String(s) => Expected::String(s.as_bytes().to_vec().into()),
+        Value::Table(_) => object(ffi::LUA_TTABLE),
+        Value::Function(_) => object(ffi::LUA_TFUNCTION),
+        Value::Thread(_) => object(ffi::LUA_TTHREAD),
+        Value::UserData(_) => object(ffi::LUA_TUSERDATA),
+        Value::LightUserData(p) => Expected::Object(ffi::LUA_TLIGHTUSERDATA, p.0 as usize),
+        _ => Expected::Never,
+    }
 }

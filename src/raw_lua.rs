@@ -1,17 +1,17 @@
 //! The hot loops over Lua tables, through Lua's C API instead of mlua's handles: building
 //! an effect axiom's `prev` and `has_fval`'s result, checking and reading a fluent value an
 //! axiom returned (and whether it is still that `prev`), moving a situation table, reading
-//! `has_fval`'s atom inside an axiom, the lowering check's pass over its tables, and
+//! `has_fval`'s atom inside an axiom, the lowering check's replay of its reads, and
 //! `Retract`'s pass over a list.
 //!
 //! In: tuples to build a list of; a value table (a list of tuples) and its fluent's arity,
 //! with the `prev` it may still be; a situation table and the actions to append; an atom
-//! table and the running domain; the lowering check's tables and key counts; for `Retract`,
+//! table and the running domain; the lowering check's reads list, env and steps; for `Retract`,
 //! a list and a non-table term. Out: the new list; the value's tuples, or what is wrong
 //! with it (the same codes the Lua `flatten` helper gave), and whether it is still ours; the
-//! moved table; the atom's fluent and arguments, or nothing when it is unusual; whether the
-//! tables are unchanged; the list compacted in place.
-//! Invariant: the loops that read make only raw reads (`lua_rawgeti`, `lua_rawlen`,
+//! moved table; the atom's fluent and arguments, or nothing when it is unusual; whether every
+//! read gives what it gave; the list compacted in place.
+//! Invariant: the loops that read make only raw reads (`lua_rawgeti`, `lua_rawget`, `lua_rawlen`,
 //! `lua_rawequal`, `lua_next` with the keys it gave, `lua_getmetatable`, `lua_topointer`,
 //! `lua_type`, `lua_to*` on values of the matching type) and writes to keys that are present,
 //! so they allocate nothing in Lua, call no metamethod and raise no Lua error: no `longjmp`
@@ -718,56 +718,193 @@ pub fn retract_function(lua: &Lua) -> mlua::Result<mlua::Function> {
     unsafe { lua.create_c_function(retract_simple) }
 }
 
-/// The table part of the lowering cache's compiled check (`compile_unchanged` in
-/// `api.lua`), as a Lua C function of one list `{t1, c1, t2, c2, ...}`: returns nil when
-/// one of the tables has a metatable now (the check's general loop decides then), false when
-/// one whose count `ci` is a number has another number of keys, true otherwise. One call
-/// instead of a `getmetatable` call per table and a `next` call per key.
-///
-/// # Safety
-/// Called by Lua as a C function, with a list at index 1 (the compiled check passes one).
-pub unsafe extern "C-unwind" fn tables_unchanged(state: *mut ffi::lua_State) -> c_int {
-    // Reads are raw, lua_next is given its own keys over tables not modified, and only nil
-    // and booleans are pushed (C functions get LUA_MINSTACK free slots, three are used):
-    // nothing here can raise an error.
-    ffi::lua_settop(state, 1);
-    if ffi::lua_type(state, 1) != ffi::LUA_TTABLE {
-        ffi::lua_pushnil(state);
-        return 1;
-    }
-    let n = ffi::lua_rawlen(state, 1);
-    for i in (1..n).step_by(2) {
-        if ffi::lua_rawgeti(state, 1, i as ffi::lua_Integer) != ffi::LUA_TTABLE
-            || has_metatable(state, 2)
-        {
-            ffi::lua_settop(state, 1);
-            ffi::lua_pushnil(state);
-            return 1;
-        }
-        if ffi::lua_rawgeti(state, 1, (i + 1) as ffi::lua_Integer) == ffi::LUA_TNUMBER {
-            let expected = ffi::lua_tonumber(state, 3);
-            let mut count = 0usize;
-            ffi::lua_pushnil(state);
-            while ffi::lua_next(state, 2) != 0 {
-                count += 1;
-                ffi::lua_settop(state, -2); // keeps the key
-            }
-            if count as f64 != expected {
-                ffi::lua_settop(state, 1);
-                ffi::lua_pushboolean(state, 0);
-                return 1;
-            }
-        }
-        ffi::lua_settop(state, 1);
-    }
-    ffi::lua_pushboolean(state, 1);
-    1
+/// What one read of the lowering check must give again (`lowering_cache.rs`): the value it
+/// gave, compared raw, a number by its subtype and bits (so also by the sign of a zero).
+pub enum Expected {
+    Nil,
+    Boolean(bool),
+    /// A table, function, userdata or thread: that very object, by Lua type and address (the
+    /// reads list holds it, so no other object can have the address).
+    Object(c_int, usize),
+    String(Box<[u8]>),
+    Integer(i64),
+    Float(u64),
+    /// Any table (a table-valued `initially`, whose contents are read again at every call).
+    AnyTable,
+    /// A value the check cannot compare: never the same (the call lowers afresh).
+    Never,
 }
 
-/// `tables_unchanged` as a Lua function.
-pub fn tables_unchanged_function(lua: &Lua) -> mlua::Result<mlua::Function> {
-    // SAFETY: tables_unchanged obeys the C-function protocol and raises no error (above).
-    unsafe { lua.create_c_function(tables_unchanged) }
+/// One step of the lowering check. Slots are indices into the reads list the check is given
+/// (which holds the tables, keys and names the steps name).
+pub enum CheckStep {
+    /// The table the steps after it read: the one at this slot.
+    Table(c_int),
+    /// The table's raw length.
+    Len(usize),
+    /// The number of keys `next` finds in the table.
+    Count(usize),
+    /// `rawget(table, i)`, for an `i` that fits a `c_int` (Lua 5.1's `lua_rawgeti` takes one).
+    Index(c_int, Expected),
+    /// `rawget(table, key)`, the key at this slot.
+    Key(c_int, Expected),
+    /// `env[name]`, the name at this slot (raw: env has no metatable, checked first).
+    Env(c_int, Expected),
+}
+
+/// Whether every step of a lowering check gives again what it gave, in one pass over the C
+/// API with no Lua code run. `None` when env has a metatable now (ordinary indexing could run
+/// its metamethods: the check's Lua loop, `unchanged` in `api.lua`, decides then) or the
+/// stack has no room.
+pub fn reads_unchanged(lua: &Lua, reads: &Table, env: &Table, steps: &[CheckStep]) -> Option<bool> {
+    lua.exec_raw_lua(|raw| {
+        let state = raw.state();
+        // SAFETY: room is made for the reads list, env and what `replay_at` piles above
+        // them (lua_checkstack fails without raising); both tables are pushed, and the stack
+        // is restored before returning. `replay_at` cannot raise (see there).
+        unsafe {
+            let top = ffi::lua_gettop(state);
+            if ffi::lua_checkstack(state, PILE + 6) == 0 {
+                return None;
+            }
+            if raw.push(reads).is_err() || raw.push(env).is_err() {
+                ffi::lua_settop(state, top);
+                return None;
+            }
+            let result = if has_metatable(state, top + 2) {
+                None
+            } else {
+                Some(replay_at(state, top + 1, top + 2, steps))
+            };
+            ffi::lua_settop(state, top);
+            result
+        }
+    })
+}
+
+/// How many values [`replay_at`] lets pile up above env before it drops them: a read's value
+/// is left on the stack, since popping each costs a call of its own.
+const PILE: c_int = 24;
+
+/// [`reads_unchanged`] with the reads list at `reads` and env (without a metatable) at `env`,
+/// the top of the stack.
+///
+/// # Safety
+/// `state` is a valid Lua state with tables at `reads` and `env = reads + 1`, the top, and
+/// [`PILE`] + 4 free stack slots. Only raw reads (`lua_rawgeti`, `lua_rawget`, `lua_rawlen`),
+/// type queries, `lua_topointer`, `lua_to*` on values of the matching type and `lua_next`
+/// over a table not modified, with the keys it gave, are made: none can raise an error. The
+/// slots are those of the reads list the steps were made for.
+unsafe fn replay_at(
+    state: *mut ffi::lua_State,
+    reads: c_int,
+    env: c_int,
+    steps: &[CheckStep],
+) -> bool {
+    // The values above env: the current table (at `table`, once a `Table` step has run) and
+    // the values read since, dropped when there are PILE of them (the table is fetched again).
+    let mut top = env;
+    let mut table = 0;
+    let mut table_slot = 0;
+    for step in steps {
+        if top - env >= PILE {
+            ffi::lua_settop(state, env);
+            top = env;
+            if table != 0 {
+                ffi::lua_rawgeti(state, reads, table_slot as ffi::lua_Integer);
+                top += 1;
+                table = top;
+            }
+        }
+        let same = match step {
+            CheckStep::Table(slot) => {
+                table_slot = *slot;
+                top += 1;
+                table = top;
+                ffi::lua_rawgeti(state, reads, *slot as ffi::lua_Integer) == ffi::LUA_TTABLE
+            }
+            CheckStep::Len(n) => ffi::lua_rawlen(state, table) == *n,
+            CheckStep::Count(n) => {
+                let mut count = 0usize;
+                ffi::lua_pushnil(state);
+                while ffi::lua_next(state, table) != 0 {
+                    count += 1;
+                    ffi::lua_settop(state, -2); // keeps the key
+                }
+                count == *n
+            }
+            CheckStep::Index(i, expected) => {
+                top += 1;
+                let kind = ffi::lua_rawgeti(state, table, *i as ffi::lua_Integer);
+                is_expected(state, kind, expected)
+            }
+            CheckStep::Key(slot, expected) => {
+                top += 1;
+                ffi::lua_rawgeti(state, reads, *slot as ffi::lua_Integer);
+                let kind = ffi::lua_rawget(state, table);
+                is_expected(state, kind, expected)
+            }
+            CheckStep::Env(slot, expected) => {
+                top += 1;
+                ffi::lua_rawgeti(state, reads, *slot as ffi::lua_Integer);
+                let kind = ffi::lua_rawget(state, env);
+                is_expected(state, kind, expected)
+            }
+        };
+        if !same {
+            return false;
+        }
+    }
+    true
+}
+
+/// Whether the value on top of the stack, of Lua type `kind`, is `expected`.
+///
+/// # Safety
+/// `state` is a valid Lua state with a value of type `kind` on top.
+unsafe fn is_expected(state: *mut ffi::lua_State, kind: c_int, expected: &Expected) -> bool {
+    match *expected {
+        Expected::Nil => kind == ffi::LUA_TNIL,
+        Expected::Boolean(b) => {
+            kind == ffi::LUA_TBOOLEAN && (ffi::lua_toboolean(state, -1) != 0) == b
+        }
+        Expected::Object(object_kind, address) => {
+            kind == object_kind && ffi::lua_topointer(state, -1) as usize == address
+        }
+        Expected::String(ref bytes) => {
+            kind == ffi::LUA_TSTRING && {
+                let mut len = 0usize;
+                // A string value: lua_tolstring neither converts nor allocates.
+                let p = ffi::lua_tolstring(state, -1, &mut len) as *const u8;
+                std::slice::from_raw_parts(p, len) == &bytes[..]
+            }
+        }
+        #[cfg(feature = "lua54")]
+        Expected::Integer(i) => {
+            kind == ffi::LUA_TNUMBER
+                && ffi::lua_isinteger(state, -1) != 0
+                && ffi::lua_tointeger(state, -1) == i
+        }
+        #[cfg(feature = "lua54")]
+        Expected::Float(bits) => {
+            kind == ffi::LUA_TNUMBER
+                && ffi::lua_isinteger(state, -1) == 0
+                && ffi::lua_tonumber(state, -1).to_bits() == bits
+        }
+        // Numbers are floats on Lua 5.1 and LuaJIT; an integer is one read as such
+        // (`number_at`): an integral float other than -0.0.
+        #[cfg(not(feature = "lua54"))]
+        Expected::Integer(i) => {
+            kind == ffi::LUA_TNUMBER
+                && ffi::lua_tonumber(state, -1).to_bits() == (i as f64).to_bits()
+        }
+        #[cfg(not(feature = "lua54"))]
+        Expected::Float(bits) => {
+            kind == ffi::LUA_TNUMBER && ffi::lua_tonumber(state, -1).to_bits() == bits
+        }
+        Expected::AnyTable => kind == ffi::LUA_TTABLE,
+        Expected::Never => false,
+    }
 }
 
 /// `has_fval`'s atom `{F, {t1, ..., tk}}` read raw (SPEC §10, §15 rule 24): the fluent and

@@ -4,7 +4,8 @@
 //! `Do` with the same program table; the second call's outcome (trace and failure flag, or
 //! the error) must equal the outcome in a state where the change was made before any call,
 //! and must differ from the first call's outcome (so a cache that missed the change fails).
-//! The main test checks with the compiled check; `changing_back_is_seen_too` with the loop.
+//! The cases run twice: with the check's native pass, and with env given a metatable (the
+//! check's Lua loop).
 
 mod native_common;
 use native_common::*;
@@ -207,14 +208,19 @@ fn state(setup: &str) -> mlua::Result<mlua::Lua> {
     Ok(lua)
 }
 
-#[test]
-fn a_change_between_calls_is_seen_as_by_a_fresh_state() -> mlua::Result<()> {
+/// Runs every case of `CASES` (on Lua 5.1 and LuaJIT, whose numbers have no subtype, not
+/// the one that changes only a subtype), with `env_setup` run first in both states.
+fn run_cases(env_setup: &str) -> mlua::Result<()> {
     let mut failures = Vec::new();
     for case in CASES {
-        let cached = state(case.setup)?;
+        if !cfg!(feature = "lua54") && case.name == "number subtype of an argument" {
+            continue;
+        }
+        let setup = format!("{env_setup}\n{}", case.setup);
+        let cached = state(&setup)?;
         let before: String = eval(&cached, "return outcome()")?;
-        // Three calls before the change: the third reuses the lowering with the check
-        // compiled (lowering_cache.rs), so the change below meets the compiled check.
+        // Three calls before the change: the second and the third reuse the lowering after
+        // checking its reads (lowering_cache.rs), so the change below meets that check.
         for _ in 0..2 {
             let again: String = eval(&cached, "return outcome()")?;
             assert_eq!(before, again, "{}: the same call again differs", case.name);
@@ -222,7 +228,7 @@ fn a_change_between_calls_is_seen_as_by_a_fresh_state() -> mlua::Result<()> {
         cached.load(case.change).exec()?;
         let after: String = eval(&cached, "return outcome()")?;
 
-        let fresh = state(case.setup)?;
+        let fresh = state(&setup)?;
         fresh.load(case.change).exec()?;
         let expected: String = eval(&fresh, "return outcome()")?;
 
@@ -240,6 +246,19 @@ fn a_change_between_calls_is_seen_as_by_a_fresh_state() -> mlua::Result<()> {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     Ok(())
+}
+
+/// The reads are checked in one pass over the C API (`raw_lua::reads_unchanged`).
+#[test]
+fn a_change_between_calls_is_seen_as_by_a_fresh_state() -> mlua::Result<()> {
+    run_cases("")
+}
+
+/// With a metatable on env (the global table here), whose `__index` ordinary indexing may
+/// run, the reads are checked by the Lua loop (`unchanged` in `api.lua`) instead.
+#[test]
+fn a_change_is_seen_too_when_env_has_a_metatable() -> mlua::Result<()> {
+    run_cases("setmetatable(_G, {__index = function() return nil end})")
 }
 
 #[test]
