@@ -115,6 +115,16 @@ struct Prepared {
     host: Rc<LuaHost>,
 }
 
+/// Whether `s` stands for S0 as `read_situation` reads it: `nil`, or a table of raw length 0
+/// (whose other keys it does not read).
+fn is_s0(s: &Value) -> bool {
+    match s {
+        Value::Nil => true,
+        Value::Table(t) => t.raw_len() == 0,
+        _ => false,
+    }
+}
+
 fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
     let shared = shared(lua);
     if shared.axiom_depth.get() > 0 {
@@ -139,7 +149,10 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
         .find(lua, &helpers, program_table, &opts.env)?;
     let (lowered, start) = match found {
         Some(mut lowered) => {
-            let start = {
+            // S0 (`nil` or a list of raw length 0) needs no lowerer to read.
+            let start = if is_s0(&s) {
+                Vec::new()
+            } else {
                 let mut lowerer = Lowerer::fixed(lua, &lowered.domain, &mut lowered.interner);
                 lowerer.read_situation(&s, "s")?
             };

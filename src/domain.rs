@@ -56,7 +56,7 @@ pub enum Named {
     Proc(ProcId),
 }
 
-#[derive(Default, Debug, Clone)]
+#[derive(Debug, Clone)]
 pub struct Domain {
     pub fluents: Vec<Fluent>,
     pub actions: Vec<Action>,
@@ -66,6 +66,18 @@ pub struct Domain {
     /// parameters, or `u32::MAX` for a vararg or C function or when not known. An argument
     /// past them cannot be observed, so it need not be built (`prev`, the situation table).
     pub axiom_params: Vec<u32>,
+}
+
+impl Default for Domain {
+    fn default() -> Domain {
+        Domain {
+            fluents: Vec::new(),
+            actions: Vec::new(),
+            procs: Vec::new(),
+            names: AHashMap::with_hasher(crate::term::hash_state()),
+            axiom_params: Vec::new(),
+        }
+    }
 }
 
 impl Domain {

@@ -55,8 +55,38 @@ impl Drop for Frame {
     }
 }
 
-fn cons(item: Item, next: Cont) -> Cont {
+/// Frames the search no longer uses, made into new ones without a heap allocation: a step
+/// takes one frame off the continuation and usually makes one or two (a paper-elevator `Do`
+/// made 32, each some 160 instructions of malloc and free).
+type Spare = Vec<Rc<Frame>>;
+
+/// The most spare frames kept.
+const MAX_SPARE: usize = 16;
+
+fn cons(spare: &mut Spare, item: Item, next: Cont) -> Cont {
+    if let Some(mut frame) = spare.pop() {
+        if let Some(unused) = Rc::get_mut(&mut frame) {
+            unused.item = item;
+            unused.next = next;
+            return Some(frame);
+        }
+    }
     Some(Rc::new(Frame { item, next }))
+}
+
+/// Keeps a frame taken off the continuation as a spare when nothing else holds it (a choice
+/// point may); otherwise it is only dropped.
+fn recycle(spare: &mut Spare, mut frame: Rc<Frame>) {
+    if spare.len() >= MAX_SPARE {
+        return;
+    }
+    if let Some(unused) = Rc::get_mut(&mut frame) {
+        // Its variables and the rest of the list are released now (the rest is held by the
+        // continuation, which took a copy of it).
+        unused.item = Item::Exit;
+        unused.next = None;
+        spare.push(frame);
+    }
 }
 
 enum Alternative {
@@ -155,6 +185,7 @@ pub struct Machine {
     state: State,
     /// The arguments of the action being tried (reused from one action to the next).
     args: Vec<Term>,
+    spare: Spare,
 }
 
 fn env_of(bindings: &Bindings) -> Env {
@@ -177,7 +208,10 @@ impl Machine {
             program,
             world,
             limits,
-            cont: cons(Item::Run(root, env), None),
+            cont: Some(Rc::new(Frame {
+                item: Item::Run(root, env),
+                next: None,
+            })),
             node: start,
             depth: 0,
             choices: Vec::new(),
@@ -190,6 +224,7 @@ impl Machine {
             },
             state: State::Fresh,
             args: Vec::new(),
+            spare: Vec::new(),
         }
     }
 
@@ -250,11 +285,16 @@ impl Machine {
                     if let Stmt::Seq(items) = self.program.stmt(*stmt) {
                         if index + 1 < items.len() {
                             self.cont = cons(
+                                &mut self.spare,
                                 Item::SeqFrom(*stmt, index + 1, env.clone()),
                                 self.cont.take(),
                             );
                         }
-                        self.cont = cons(Item::Run(items[*index], env.clone()), self.cont.take());
+                        self.cont = cons(
+                            &mut self.spare,
+                            Item::Run(items[*index], env.clone()),
+                            self.cont.take(),
+                        );
                     }
                     true
                 }
@@ -264,6 +304,7 @@ impl Machine {
                 }
                 Item::Progress(start) => self.node != *start,
             };
+            recycle(&mut self.spare, frame);
             if !ok && !self.backtrack(host)? {
                 return Ok(None);
             }
@@ -307,14 +348,15 @@ impl Machine {
                     if *next < branches.len() {
                         self.choices.push(choice);
                     }
-                    self.cont = cons(Item::Run(branch, env), cont);
+                    self.cont = cons(&mut self.spare, Item::Run(branch, env), cont);
                     return Ok(true);
                 }
                 Alternative::Witnesses { solver, then } => {
                     let then = *then;
                     if solver.next(self.ctx(host))? {
                         let env = env_of(solver.bindings());
-                        self.cont = cons(Item::Run(then, env), choice.cont.clone());
+                        self.cont =
+                            cons(&mut self.spare, Item::Run(then, env), choice.cont.clone());
                         self.choices.push(choice);
                         return Ok(true);
                     }
@@ -365,7 +407,11 @@ impl Machine {
                         return Ok(true);
                     };
                     if items.len() > 1 {
-                        self.cont = cons(Item::SeqFrom(stmt, 1, env.clone()), self.cont.take());
+                        self.cont = cons(
+                            &mut self.spare,
+                            Item::SeqFrom(stmt, 1, env.clone()),
+                            self.cont.take(),
+                        );
                     }
                     stmt = *first;
                 }
@@ -402,14 +448,15 @@ impl Machine {
                         });
                     }
                     let decl = &self.world.domain.procs[*proc as usize];
-                    let mut frame = vec![None; decl.frame_size];
-                    for (i, arg) in args.iter().enumerate() {
-                        frame[i] = Some(resolve(*arg, &env));
-                    }
+                    // The parameters, then the procedure's own variables unbound, made in
+                    // place (one allocation: the range's length is known).
+                    let frame: Env = (0..decl.frame_size)
+                        .map(|i| args.get(i).map(|arg| resolve(*arg, &env)))
+                        .collect();
                     self.depth += 1;
-                    self.cont = cons(Item::Exit, self.cont.take());
+                    self.cont = cons(&mut self.spare, Item::Exit, self.cont.take());
                     stmt = decl.body;
-                    env = Rc::from(frame);
+                    env = frame;
                 }
                 Stmt::Test(formula) => {
                     return check(*formula, self.node, &env, self.ctx(host));
@@ -466,8 +513,12 @@ impl Machine {
                     }
                 }
                 Stmt::While { cond, body } => {
-                    let again = cons(Item::Run(stmt, env.clone()), self.cont.take());
-                    let body_next = cons(Item::Progress(self.node), again.clone());
+                    let again = cons(
+                        &mut self.spare,
+                        Item::Run(stmt, env.clone()),
+                        self.cont.take(),
+                    );
+                    let body_next = cons(&mut self.spare, Item::Progress(self.node), again.clone());
                     match &cond.witnesses {
                         Some(vars) => {
                             let mut solver = self.solver(cond.formula, &env, vars);
@@ -496,11 +547,13 @@ impl Machine {
                     stmt = *body;
                 }
                 Stmt::Star(body) => {
-                    let again = cons(Item::Run(stmt, env.clone()), self.cont.clone());
-                    let iterate = cons(
-                        Item::Run(*body, env.clone()),
-                        cons(Item::Progress(self.node), again),
+                    let again = cons(
+                        &mut self.spare,
+                        Item::Run(stmt, env.clone()),
+                        self.cont.clone(),
                     );
+                    let progress = cons(&mut self.spare, Item::Progress(self.node), again);
+                    let iterate = cons(&mut self.spare, Item::Run(*body, env.clone()), progress);
                     self.push_choice(iterate, Alternative::Iterate);
                     return Ok(true);
                 }

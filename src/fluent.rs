@@ -23,7 +23,7 @@ use ahash::{AHashMap, AHashSet};
 use crate::ast::FluentId;
 use crate::error::{Error, Result};
 use crate::situation::{NodeId, Tree};
-use crate::term::{identical, Term, Tuple};
+use crate::term::{hash_state, identical, Term, Tuple};
 use crate::world::{Host, World};
 
 /// Slot 0 is the sentinel of the list: `slots[0].next` is the first tuple.
@@ -65,12 +65,17 @@ impl Cursor {
     fn new() -> Cursor {
         Cursor {
             node: None,
-            slots: vec![Slot {
-                tuple: Rc::from([]),
-                prev: SENTINEL,
-                next: SENTINEL,
-            }],
-            index: AHashMap::default(),
+            slots: {
+                // Room for a few tuples before the list grows.
+                let mut slots = Vec::with_capacity(8);
+                slots.push(Slot {
+                    tuple: Rc::from([]),
+                    prev: SENTINEL,
+                    next: SENTINEL,
+                });
+                slots
+            },
+            index: AHashMap::with_hasher(hash_state()),
         }
     }
 
@@ -152,7 +157,7 @@ impl Cursor {
         let mut new = new;
         let rest = new.split_off(kept);
         let removed_slots: AHashSet<u32> = removed.iter().map(|(slot, _)| *slot).collect();
-        let mut seen: AHashSet<Tuple> = AHashSet::default();
+        let mut seen: AHashSet<Tuple> = AHashSet::with_hasher(hash_state());
         let appended = rest
             .into_iter()
             .filter(|t| {
@@ -172,7 +177,7 @@ impl Cursor {
 
 /// Removes tuples equal to an earlier one (SPEC §4: the value is an ordered set).
 fn dedup(tuples: Vec<Tuple>) -> Vec<Tuple> {
-    let mut seen: AHashSet<Tuple> = AHashSet::with_capacity(tuples.len());
+    let mut seen: AHashSet<Tuple> = AHashSet::with_capacity_and_hasher(tuples.len(), hash_state());
     tuples
         .into_iter()
         .filter(|t| seen.insert(t.clone()))
@@ -364,7 +369,10 @@ impl FluentStore {
                 };
                 let prev: Vec<Tuple> = {
                     let cursor = cell.try_borrow().map_err(|_| busy())?;
-                    cursor.iter().map(|(_, t)| t.clone()).collect()
+                    // At most one slot per tuple besides the sentinel: one allocation.
+                    let mut prev = Vec::with_capacity(cursor.slots.len() - 1);
+                    prev.extend(cursor.iter().map(|(_, t)| t.clone()));
+                    prev
                 };
                 // A value usually comes back as prev with a few tuples removed or appended,
                 // in prev's order: the prev tuples just after the last one matched are tried

@@ -11,6 +11,8 @@
 
 use std::rc::Rc;
 
+use smallvec::SmallVec;
+
 use crate::ast::{CmpOp, Formula, FormulaId, Operand, Program, Slot};
 use crate::error::{Error, Result};
 use crate::situation::NodeId;
@@ -89,7 +91,7 @@ pub struct Solver {
     state: State,
 }
 
-fn value(operand: Operand, bindings: &Bindings) -> Option<Term> {
+fn value(operand: Operand, bindings: &[Option<Term>]) -> Option<Term> {
     match operand {
         Operand::Const(term) => Some(term),
         Operand::Var(slot) => bindings[slot as usize],
@@ -247,7 +249,8 @@ impl Solver {
         match ctx.program.formula(formula) {
             Formula::Const(b) => Ok(*b),
             Formula::Atom { fluent, args } => {
-                let ground: Option<Vec<Term>> = args.iter().map(|a| value(*a, bindings)).collect();
+                let ground: Option<SmallVec<[Term; 4]>> =
+                    args.iter().map(|a| value(*a, bindings)).collect();
                 match ground {
                     Some(tuple) => ctx
                         .world
@@ -372,5 +375,20 @@ pub fn check(
     bindings: &[Option<Term>],
     ctx: Ctx<'_>,
 ) -> Result<bool> {
+    // A ground atom (a test or condition such as `currentFloor(N)` with N bound) is one
+    // lookup: no solver is made for it.
+    if let Formula::Atom { fluent, args } = ctx.program.formula(formula) {
+        let mut tuple: SmallVec<[Term; 4]> = SmallVec::with_capacity(args.len());
+        for arg in args.iter() {
+            match value(*arg, bindings) {
+                Some(term) => tuple.push(term),
+                None => return Solver::new(formula, node, bindings.to_vec()).next(ctx),
+            }
+        }
+        return ctx
+            .world
+            .fluents
+            .contains(ctx.world, ctx.host, *fluent, node, &tuple);
+    }
     Solver::new(formula, node, bindings.to_vec()).next(ctx)
 }

@@ -200,8 +200,10 @@ fn reread_values(lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
         let value: Value = table.raw_get("initially").map_err(host)?;
         let decl = &lowered.domain.fluents[*fluent as usize];
         let (arity, name) = (decl.arity, decl.name);
-        let text = lowered.interner.text(name);
-        let value = initial_value(lua, &value, arity, &|| text.clone(), &mut lowered.interner)?;
+        // The name's bytes are shared, not copied: it is written out only in an error.
+        let bytes = lowered.interner.shared_bytes(name);
+        let text = || String::from_utf8_lossy(&bytes).into_owned();
+        let value = initial_value(lua, &value, arity, &text, &mut lowered.interner)?;
         let same = match (&decl.initially, &value) {
             (Initially::Value(Ok(old)), Ok(new)) => {
                 old.len() == new.len() && old.iter().zip(new).all(|(a, b)| identical(a, b))

@@ -22,6 +22,7 @@ use std::os::raw::c_int;
 use std::rc::Rc;
 
 use mlua::{ffi, Function, Lua, LuaString, Table, Value, WeakLua};
+use smallvec::SmallVec;
 
 use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
@@ -30,7 +31,7 @@ use crate::lower::describe;
 use crate::protected::string_at;
 use crate::raw_lua;
 use crate::situation::NodeId;
-use crate::term::{Interner, Term, Tuple};
+use crate::term::{Interner, StrId, Term, Tuple};
 use crate::world::{Host, World};
 
 /// An mlua error as ours: running out of memory and Lua's stack limit say so; anything else
@@ -348,9 +349,10 @@ impl LuaHost {
         len: usize,
         path: &[NodeId],
     ) -> Result<()> {
-        // Copied out of the tree, so that no borrow of it is held while Lua runs.
-        let mut names = Vec::with_capacity(path.len());
-        let mut terms = Vec::new();
+        // Copied out of the tree, so that no borrow of it is held while Lua runs (inline for
+        // the few actions and arguments of a usual move).
+        let mut names: SmallVec<[(StrId, usize); 4]> = SmallVec::with_capacity(path.len());
+        let mut terms: SmallVec<[Term; 8]> = SmallVec::new();
         {
             let tree = world.tree.borrow();
             for n in path {
@@ -589,11 +591,12 @@ impl Host for LuaHost {
 
     fn initially(&self, world: &World, fluent: FluentId) -> Result<Vec<Tuple>> {
         let decl = &world.domain.fluents[fluent as usize];
-        let name = Self::name(world, decl.name);
+        // Named only in an error.
+        let name = || Self::name(world, decl.name);
         match &decl.initially {
             Initially::Value(value) => value.clone(),
             Initially::Function(axiom) => {
-                let origin = || format!("{name}.initially()");
+                let origin = || format!("{}.initially()", name());
                 let call = Call {
                     axiom: *axiom,
                     args: &[],
@@ -602,7 +605,7 @@ impl Host for LuaHost {
                     want: Want::Value,
                 };
                 let value = self.call(world, call, origin)?.into_value();
-                let where_ = || format!("fluent {name}: value");
+                let where_ = || format!("fluent {}: value", name());
                 let lua = self.lua()?;
                 read_value(&lua, &value, decl.arity, &where_, &world.interner, &|_| {
                     None

@@ -196,6 +196,9 @@ unsafe fn has_metatable(state: *mut ffi::lua_State, index: c_int) -> bool {
     true
 }
 
+/// One tuple's terms while they are read: inline for the usual few.
+type Terms = smallvec::SmallVec<[Term; 8]>;
+
 /// A tuple of `terms`: an existing equal one where `reuse` finds it, else a new one.
 fn tuple_of(terms: &[Term], reuse: &dyn Fn(&[Term]) -> Option<Tuple>) -> Tuple {
     reuse(terms).unwrap_or_else(|| Tuple::from(terms))
@@ -220,7 +223,7 @@ unsafe fn flatten_at(
 ) -> Result<ReadValue, BadValue> {
     let n = ffi::lua_rawlen(state, table);
     let mut tuples = Vec::with_capacity(n);
-    let mut terms = Vec::with_capacity(arity);
+    let mut terms = Terms::with_capacity(arity);
     // The elements that are still ours come first; the rest is read plainly, with the checks
     // that name what is wrong.
     let (read, addresses) = match given {
@@ -271,7 +274,7 @@ unsafe fn flatten_at(
 /// what makes terms and tuples.
 struct TupleSink<'a, 'r> {
     tuples: &'a mut Vec<Tuple>,
-    terms: &'a mut Vec<Term>,
+    terms: &'a mut Terms,
     interner: &'a mut Interner,
     reuse: &'r dyn Fn(&[Term]) -> Option<Tuple>,
 }

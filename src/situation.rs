@@ -13,6 +13,10 @@ use crate::term::Term;
 
 pub type NodeId = u32;
 
+/// A list of nodes, such as a path down the tree: a search moves by a few nodes at a time,
+/// so the first few are held inline, without a heap allocation.
+pub type Path = smallvec::SmallVec<[NodeId; 8]>;
+
 pub const ROOT: NodeId = 0;
 
 /// A node's arguments are `terms[args..]` of its tree, up to where the next node's start:
@@ -37,17 +41,23 @@ pub struct Tree {
     next_serial: u64,
 }
 
+/// The room a new tree starts with: a robot's call (the paper's elevator: 11 nodes) fits
+/// without the lists growing (each growth is an allocation and a copy).
+const START_NODES: usize = 16;
+
 impl Default for Tree {
     fn default() -> Tree {
+        let mut nodes = Vec::with_capacity(START_NODES);
+        nodes.push(Node {
+            parent: ROOT,
+            depth: 0,
+            action: 0,
+            args: 0,
+            serial: 0,
+        });
         Tree {
-            nodes: vec![Node {
-                parent: ROOT,
-                depth: 0,
-                action: 0,
-                args: 0,
-                serial: 0,
-            }],
-            terms: Vec::new(),
+            nodes,
+            terms: Vec::with_capacity(START_NODES),
             next_serial: 1,
         }
     }
@@ -145,8 +155,8 @@ impl Tree {
 
     /// The nodes strictly below `top` down to `bottom`, top first. `top` must be an
     /// ancestor of `bottom` (or `bottom` itself, giving nothing).
-    pub fn path_down(&self, top: NodeId, bottom: NodeId) -> Vec<NodeId> {
-        let mut path = Vec::with_capacity((self.depth(bottom) - self.depth(top)) as usize);
+    pub fn path_down(&self, top: NodeId, bottom: NodeId) -> Path {
+        let mut path = Path::with_capacity((self.depth(bottom) - self.depth(top)) as usize);
         let mut node = bottom;
         while node != top {
             path.push(node);
@@ -157,7 +167,7 @@ impl Tree {
     }
 
     /// The history of `node`: its non-root ancestors and itself, oldest first.
-    pub fn history(&self, node: NodeId) -> Vec<NodeId> {
+    pub fn history(&self, node: NodeId) -> Path {
         self.path_down(ROOT, node)
     }
 }
@@ -173,8 +183,8 @@ mod tests {
         let b = tree.child(a, 0, &[Term::Int(2)]);
         let c = tree.child(a, 1, &[Term::Int(3), Term::Bool(true)]);
         assert_eq!(tree.common_ancestor(b, c), a);
-        assert_eq!(tree.path_down(ROOT, b), vec![a, b]);
-        assert_eq!(tree.history(c), vec![a, c]);
+        assert_eq!(tree.path_down(ROOT, b).as_slice(), [a, b]);
+        assert_eq!(tree.history(c).as_slice(), [a, c]);
         assert!(tree.is_ancestor(a, c) && tree.is_ancestor(c, c) && tree.is_ancestor(ROOT, b));
         assert!(!tree.is_ancestor(b, c) && !tree.is_ancestor(c, a));
         assert_eq!(tree.action(a), (0, &[][..]));
@@ -205,7 +215,7 @@ mod tests {
         assert_eq!(d, b);
         assert!(tree.serial(d) != serial_b && tree.serial(d) != serial_c);
         assert_eq!(tree.action(d), (1, &[Term::Int(5)][..]));
-        assert_eq!(tree.history(d), vec![a, d]);
+        assert_eq!(tree.history(d).as_slice(), [a, d]);
         tree.truncate(0);
         assert_eq!(tree.node_count(), 1, "the root stays");
     }

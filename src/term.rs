@@ -125,11 +125,30 @@ pub fn compare(a: Term, b: Term, interner: &Interner) -> Result<Ordering, String
     }
 }
 
+/// The hasher state of the maps and sets a call makes: one per thread, copied into each.
+/// `ahash::RandomState::new()` takes some 160 instructions, and one paper-elevator `Do`
+/// made about twenty maps and sets (the lowering of `s`, fluent cursors, edits).
+pub fn hash_state() -> ahash::RandomState {
+    thread_local! {
+        static STATE: ahash::RandomState = ahash::RandomState::new();
+    }
+    STATE.with(|state| state.clone())
+}
+
 /// Byte strings by id and ids by content. Grows during a call as values bring new strings.
-#[derive(Default, Clone)]
+#[derive(Clone)]
 pub struct Interner {
     ids: AHashMap<Rc<[u8]>, StrId>,
     strings: Vec<Rc<[u8]>>,
+}
+
+impl Default for Interner {
+    fn default() -> Interner {
+        Interner {
+            ids: AHashMap::with_hasher(hash_state()),
+            strings: Vec::new(),
+        }
+    }
 }
 
 impl Interner {
@@ -154,6 +173,11 @@ impl Interner {
     }
 
     /// The string as text for messages (lossy for bytes that are not UTF-8).
+    /// The bytes of `id`, shared with the interner.
+    pub fn shared_bytes(&self, id: StrId) -> Rc<[u8]> {
+        self.strings[id.0 as usize].clone()
+    }
+
     pub fn text(&self, id: StrId) -> String {
         String::from_utf8_lossy(self.bytes(id)).into_owned()
     }

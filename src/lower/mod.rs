@@ -38,7 +38,7 @@ use crate::ast::{FormulaId, Program, Slot, StmtId};
 use crate::domain::{AxiomId, Domain};
 use crate::error::{Error, Result};
 use crate::lua_host::host_error as host;
-use crate::term::{Interner, StrId};
+use crate::term::{hash_state, Interner, StrId};
 
 use read::{cycle_error, nest_error};
 
@@ -181,14 +181,14 @@ impl<'a> Lowerer<'a> {
             program: Program::default(),
             domain: DomainRef::Owned(Domain::default()),
             source: if lazy { Source::Lazy } else { Source::Full },
-            kinds: AHashMap::default(),
-            scopes: AHashMap::default(),
-            stmt_memo: AHashMap::default(),
-            formula_memo: AHashMap::default(),
-            in_progress: AHashSet::default(),
+            kinds: AHashMap::with_hasher(hash_state()),
+            scopes: AHashMap::with_hasher(hash_state()),
+            stmt_memo: AHashMap::with_hasher(hash_state()),
+            formula_memo: AHashMap::with_hasher(hash_state()),
+            in_progress: AHashSet::with_hasher(hash_state()),
             frame: 0,
             frame_size: 0,
-            some_vars: AHashMap::default(),
+            some_vars: AHashMap::with_hasher(hash_state()),
             value_initially: Vec::new(),
         }
     }
