@@ -2,8 +2,8 @@
 -- `register` with the Rust functions in `raw`. It holds the wrappers that raise the Rust
 -- functions' errors at the caller's position; `Set`, `Retract` and `Member` (SPEC §10, §15
 -- rule 30), which the domain's own Lua code calls element by element; and the helpers the
--- Rust side calls (an axiom error's message, the lowering check's Lua loop and, for LuaJIT,
--- its compiled form, how many parameters an axiom can see). It returns the module table and the helpers table.
+-- Rust side calls (an axiom error's message, the lowering check's Lua loop, how many
+-- parameters an axiom can see). It returns the module table and the helpers table.
 -- Runs unchanged on Lua 5.1, 5.4 and LuaJIT.
 local raw = ...
 local error, pcall, tostring, type, rawget, rawset, rawequal, getmetatable, next =
@@ -213,93 +213,5 @@ function helpers.visible_params(axioms, n)
     end
   end
   return counts
-end
--- The check `unchanged` makes, compiled for one list of reads: a Lua function(env) that
--- returns true or false, or "slow" when one of the tables now has a metatable (then
--- `unchanged` decides, raw). Straight-line code with the keys and lengths inlined runs
--- several times faster than the loop. nil for lists too long to compile. Used on LuaJIT,
--- whose JIT compiles it (lowering_cache.rs, `Check`; the other hosts replay the reads in
--- Rust).
-local load_source = loadstring or load
--- A key or expected value as Lua source: integers and short strings inline (the check reads
--- them as constants), anything else as R[slot].
-local function literal(value, slot)
-  local kind = type(value)
-  if kind == "number" and value == math.floor(value) and value > -2 ^ 52 and value < 2 ^ 52
-      and (not math.type or math.type(value) == "integer") then
-    return string.format("%d", value)
-  elseif kind == "string" and #value <= 40 then
-    return string.format("%q", value)
-  elseif kind == "boolean" or kind == "nil" then
-    return tostring(value)
-  end
-  return "R[" .. slot .. "]"
-end
-function helpers.compile_unchanged(reads)
-  local n = reads.n
-  if n > 60000 then return nil end
-  -- ID: each table that a read expects, to the first slot holding it; `ID[v] ~= slot` is
-  -- then rawequal(v, R[slot]) without a call (indexing by a table key is by identity).
-  local ID = {}
-  local function id_check(value_source, slot)
-    local value = reads[slot]
-    if ID[value] == nil then ID[value] = slot end
-    return "if ID[" .. value_source .. "] ~= " .. ID[value] .. " then return false end\n"
-  end
-  local out, m = {}, 0
-  local function emit(text) m = m + 1; out[m] = text end
-  emit("local R, ID, rawequal, getmetatable, next, type, same_number = ...\n")
-  emit("return function(env)\nlocal R, ID = R, ID\nlocal t, v\n")
-  local first = 2 + 2 * reads[1]
-  local i = first
-  -- The tables' metatables first: a table with one now is read raw by `unchanged`.
-  while i <= n do
-    emit("if getmetatable(R[" .. i .. "]) ~= nil then return 'slow' end\n")
-    i = i + 4 + 3 * reads[i + 3]
-  end
-  local k = 2
-  for _ = 1, reads[1] do
-    local e, kind = reads[k + 1], type(reads[k + 1])
-    local name = literal(reads[k], k)
-    if kind == "table" then
-      emit(id_check("env[" .. name .. "]", k + 1))
-    elseif kind == "string" or kind == "boolean" or kind == "nil" or kind == "function" then
-      -- ~= calls __eq only between two tables or two userdata: not with these.
-      emit("if env[" .. name .. "] ~= " .. literal(e, k + 1) .. " then return false end\n")
-    else
-      emit("v = env[" .. name .. "] if not rawequal(v, R[" .. (k + 1) .. "]) or (type(v) == 'number'"
-        .. " and not same_number(v, R[" .. (k + 1) .. "])) then return false end\n")
-    end
-    k = k + 2
-  end
-  i = first
-  while i <= n do
-    local len, count, gets = reads[i + 1], reads[i + 2], reads[i + 3]
-    emit("t = R[" .. i .. "]\n")
-    if len then emit("if #t ~= " .. len .. " then return false end\n") end
-    if count then
-      emit("v = 0 for _ in next, t do v = v + 1 end if v ~= " .. count .. " then return false end\n")
-    end
-    local g = i + 4
-    for _ = 1, gets do
-      local key, kind = literal(reads[g], g), reads[g + 1]
-      if kind == 1 then
-        emit("if t[" .. key .. "] ~= " .. literal(reads[g + 2], g + 2) .. " then return false end\n")
-      elseif kind == 2 then
-        emit(id_check("t[" .. key .. "]", g + 2))
-      elseif kind == 4 then
-        emit("if type(t[" .. key .. "]) ~= 'table' then return false end\n")
-      else
-        emit("v = t[" .. key .. "] if type(v) ~= 'number' or not same_number(v, R[" .. (g + 2)
-          .. "]) then return false end\n")
-      end
-      g = g + 3
-    end
-    i = g
-  end
-  emit("return true\nend\n")
-  local chunk = load_source(table.concat(out), "=golog lowering check")
-  if not chunk then return nil end
-  return chunk(reads, ID, rawequal, getmetatable, next, type, same_number)
 end
 return M, helpers

@@ -19,7 +19,7 @@ use std::os::raw::c_int;
 use std::rc::Rc;
 
 use ahash::{AHashMap, AHashSet};
-use mlua::{ffi, Function, Lua, Table, Value};
+use mlua::{ffi, Lua, Table, Value};
 
 use crate::ast::{Program, StmtId};
 use crate::domain::{Domain, Initially};
@@ -62,18 +62,15 @@ struct Entry {
 ///
 /// On Lua 5.1 and 5.4, in one pass over the C API (`raw_lua::reads_unchanged`), with the reads
 /// as steps over the flat list: 0.92x the instructions of a paper-elevator `Do` against the
-/// compiled Lua function below (benches/README.md, "Where the time goes"). On LuaJIT, whose
-/// JIT compiles Lua code but not the C API's calls, the C pass takes 1.09x: there the reads
-/// are replayed by the `unchanged` loop of `api.lua` until the entry has been reused twice,
-/// then by a straight-line Lua function compiled for them (`compile_unchanged`), so that a
-/// domain that changes at every call does not pay for compiling. On every host, while env has
-/// a metatable (whose `__index` ordinary indexing may run), the `unchanged` loop decides.
-#[derive(Clone)]
+/// straight-line Lua function compiled for the reads that checked them before. On LuaJIT, whose
+/// JIT compiles Lua loops but not the C API's calls (the C pass took 1.09x there), by the
+/// `unchanged` loop of `api.lua`: that compiled function took 15 500 to 54 800 instructions
+/// per call from one process to the next (its JIT trace did not always compile), the loop 21 900
+/// to 26 900, in the same time (benches/README.md, "Where the time goes"). On every host, while
+/// env has a metatable (whose `__index` ordinary indexing may run), the `unchanged` loop decides.
 enum Check {
     Native(Rc<[CheckStep]>),
-    Interpreted { hits: u32 },
-    Compiled(Function),
-    Uncompilable,
+    Loop,
 }
 
 /// Whether entries are checked by the native pass (see [`Check`]).
@@ -94,46 +91,30 @@ impl LoweringCache {
         program: &Table,
         env: &Table,
     ) -> Result<Option<Lowered>> {
-        let found = {
+        let (index, native) = {
             let entries = self.entries.borrow();
-            entries
-                .iter()
-                .position(|e| {
-                    e.program.to_pointer() == program.to_pointer()
-                        && e.env.to_pointer() == env.to_pointer()
-                })
-                .map(|i| (i, entries[i].reads.clone(), entries[i].check.clone()))
+            let Some(index) = entries.iter().position(|e| {
+                e.program.to_pointer() == program.to_pointer()
+                    && e.env.to_pointer() == env.to_pointer()
+            }) else {
+                return Ok(None);
+            };
+            let entry = &entries[index];
+            // No Lua code runs in the native replay: the borrow may be held.
+            let native = match &entry.check {
+                Check::Native(steps) => reads_unchanged(lua, &entry.reads, env, steps),
+                Check::Loop => None,
+            };
+            (index, native)
         };
-        let Some((index, reads, check)) = found else {
-            return Ok(None);
-        };
-        // Replaying may run env's metamethods, which may call back into golog: no borrow
-        // of the entries is held here.
-        let decided = match &check {
-            Check::Native(steps) => reads_unchanged(lua, &reads, env, steps),
-            Check::Compiled(f) => match f.call::<Value>(env.clone()).map_err(host)? {
-                Value::Boolean(same) => Some(same),
-                _ => None, // a table has a metatable now: the general check decides
-            },
-            _ => None,
-        };
-        let same = match decided {
+        let same = match native {
             Some(same) => same,
-            None => helpers
-                .unchanged
-                .call((reads.clone(), env.clone()))
-                .map_err(host)?,
-        };
-        // An entry reused a second time gets its check compiled (once).
-        let compiled_check = match (&check, same) {
-            (Check::Interpreted { hits }, true) if *hits >= 1 => {
-                let compiled = helpers.compile_unchanged.call::<Option<Function>>(reads);
-                Some(match compiled.map_err(host)? {
-                    Some(f) => Check::Compiled(f),
-                    None => Check::Uncompilable,
-                })
+            None => {
+                // The loop may run env's metamethods, which may call back into golog: no
+                // borrow of the entries is held.
+                let reads = self.entries.borrow()[index].reads.clone();
+                helpers.unchanged.call((reads, env.clone())).map_err(host)?
             }
-            _ => None,
         };
         let mut entries = self.entries.borrow_mut();
         if index >= entries.len() || entries[index].program.to_pointer() != program.to_pointer() {
@@ -143,15 +124,7 @@ impl LoweringCache {
             entries.remove(index);
             return Ok(None);
         }
-        let mut entry = entries.remove(index);
-        match compiled_check {
-            Some(c) => entry.check = c,
-            None => {
-                if let Check::Interpreted { hits } = &mut entry.check {
-                    *hits += 1;
-                }
-            }
-        }
+        let entry = entries.remove(index);
         let lowered = entry.lowered.clone();
         entries.insert(0, entry);
         drop(entries);
@@ -181,7 +154,7 @@ impl LoweringCache {
                 check: if NATIVE_CHECK {
                     Check::Native(steps.into())
                 } else {
-                    Check::Interpreted { hits: 0 }
+                    Check::Loop
                 },
                 lowered,
             },

@@ -75,7 +75,6 @@ pub struct Shared {
 pub struct Helpers {
     pub message_of: Function,
     pub unchanged: Function,
-    pub compile_unchanged: Function,
 }
 
 impl Shared {
@@ -91,7 +90,6 @@ impl Shared {
         let helpers = Rc::new(Helpers {
             message_of: get("message_of")?,
             unchanged: get("unchanged")?,
-            compile_unchanged: get("compile_unchanged")?,
         });
         Ok(self.helpers.get_or_init(|| helpers).clone())
     }
