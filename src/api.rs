@@ -22,7 +22,7 @@ use crate::lowering_cache::Lowered;
 use crate::lua_host::{host_error as host, Active, LuaHost, Running, Shared};
 use crate::read_log::{unrecorded, Recording};
 use crate::situation::{NodeId, ROOT};
-use crate::term::{Interner, Term};
+use crate::term::{AtomArgs, Interner, Term};
 use crate::world::World;
 
 /// The Lua half of the module (`api.lua`): the wrappers that raise the Rust functions'
@@ -486,7 +486,7 @@ fn answer(
     world: &World,
     host: &LuaHost,
     node: NodeId,
-    query: (u32, Vec<Option<Term>>),
+    query: (u32, AtomArgs),
 ) -> Result<Value> {
     let (fluent, args) = query;
     if let Some(tuple) = args.iter().copied().collect::<Option<Vec<Term>>>() {

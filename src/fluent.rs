@@ -19,12 +19,18 @@ use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use ahash::{AHashMap, AHashSet};
+use smallvec::SmallVec;
 
 use crate::ast::FluentId;
 use crate::error::{Error, Result};
 use crate::situation::{NodeId, Tree};
 use crate::term::{hash_state, identical, Term, Tuple};
 use crate::world::{Host, World};
+
+/// Up to this many tuples, an edit's removed slots and new tuples are checked for repeats by
+/// a scan instead of a hash set (a robot's action changes a tuple or two: the set's hasher
+/// state and allocation cost more than the scan).
+pub const FEW: usize = 8;
 
 /// Slot 0 is the sentinel of the list: `slots[0].next` is the first tuple.
 const SENTINEL: u32 = 0;
@@ -146,7 +152,7 @@ impl Cursor {
     /// current), so only the appended ones need checking for duplicates.
     fn diff(&self, new: Vec<Tuple>) -> Edit {
         let mut kept = 0;
-        let mut removed = Vec::new();
+        let mut removed: SmallVec<[(u32, Tuple); FEW]> = SmallVec::new();
         for (slot, tuple) in self.iter() {
             if kept < new.len() && (Rc::ptr_eq(&new[kept], tuple) || identical(&new[kept], tuple)) {
                 kept += 1;
@@ -154,22 +160,37 @@ impl Cursor {
                 removed.push((slot, tuple.clone()));
             }
         }
-        let mut new = new;
-        let rest = new.split_off(kept);
-        let removed_slots: AHashSet<u32> = removed.iter().map(|(slot, _)| *slot).collect();
-        let mut seen: AHashSet<Tuple> = AHashSet::with_hasher(hash_state());
-        let appended = rest
-            .into_iter()
-            .filter(|t| {
-                let duplicate_of_kept = self
-                    .index
-                    .get(t)
-                    .is_some_and(|slot| !removed_slots.contains(slot));
-                !duplicate_of_kept && seen.insert(t.clone())
-            })
-            .collect::<Vec<_>>();
+        let removed_slots: Option<AHashSet<u32>> = (removed.len() > FEW).then(|| {
+            let mut slots = AHashSet::with_capacity_and_hasher(removed.len(), hash_state());
+            slots.extend(removed.iter().map(|(slot, _)| *slot));
+            slots
+        });
+        let was_removed = |slot: u32| match &removed_slots {
+            Some(slots) => slots.contains(&slot),
+            None => removed.iter().any(|(s, _)| *s == slot),
+        };
+        let rest = new.len() - kept;
+        let mut appended: Vec<Tuple> = Vec::with_capacity(rest);
+        let mut seen: Option<AHashSet<Tuple>> =
+            (rest > FEW).then(|| AHashSet::with_capacity_and_hasher(rest, hash_state()));
+        for tuple in new.into_iter().skip(kept) {
+            let duplicate_of_kept = self
+                .index
+                .get(&tuple)
+                .is_some_and(|slot| !was_removed(*slot));
+            if duplicate_of_kept {
+                continue;
+            }
+            let first = match &mut seen {
+                Some(seen) => seen.insert(tuple.clone()),
+                None => !appended.contains(&tuple),
+            };
+            if first {
+                appended.push(tuple);
+            }
+        }
         Edit {
-            removed: removed.into_boxed_slice(),
+            removed: removed.into_iter().collect(),
             appended: appended.into_boxed_slice(),
         }
     }
@@ -177,6 +198,15 @@ impl Cursor {
 
 /// Removes tuples equal to an earlier one (SPEC §4: the value is an ordered set).
 fn dedup(tuples: Vec<Tuple>) -> Vec<Tuple> {
+    if tuples.len() <= FEW {
+        let mut unique: Vec<Tuple> = Vec::with_capacity(tuples.len());
+        for tuple in tuples {
+            if !unique.contains(&tuple) {
+                unique.push(tuple);
+            }
+        }
+        return unique;
+    }
     let mut seen: AHashSet<Tuple> = AHashSet::with_capacity_and_hasher(tuples.len(), hash_state());
     tuples
         .into_iter()
@@ -365,12 +395,14 @@ impl FluentStore {
                     let parent = tree.parent(node);
                     let kept = self.kept[fluent as usize].take();
                     let prev_kept = kept.is_some_and(|k| tree.is_ancestor(k, parent));
-                    (parent, prev_kept, tree.action(node).1.to_vec())
+                    let args: SmallVec<[Term; 8]> = SmallVec::from_slice(tree.action(node).1);
+                    (parent, prev_kept, args)
                 };
-                let prev: Vec<Tuple> = {
+                let prev: SmallVec<[Tuple; FEW]> = {
                     let cursor = cell.try_borrow().map_err(|_| busy())?;
-                    // At most one slot per tuple besides the sentinel: one allocation.
-                    let mut prev = Vec::with_capacity(cursor.slots.len() - 1);
+                    // At most one slot per tuple besides the sentinel: one allocation at most
+                    // (none for a few tuples).
+                    let mut prev = SmallVec::with_capacity(cursor.slots.len() - 1);
                     prev.extend(cursor.iter().map(|(_, t)| t.clone()));
                     prev
                 };
@@ -496,7 +528,7 @@ impl FluentStore {
         fluent: FluentId,
         node: NodeId,
         mut accept: impl FnMut(&[Term]) -> bool,
-    ) -> Result<Vec<Tuple>> {
+    ) -> Result<SmallVec<[Tuple; FEW]>> {
         self.seek(world, host, fluent, node)?;
         let cursor = self.cursors[fluent as usize]
             .try_borrow()

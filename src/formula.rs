@@ -83,11 +83,14 @@ enum State {
 
 /// A lazy enumeration of one formula's witnesses.
 pub struct Solver {
+    formula: FormulaId,
     node: NodeId,
     bindings: Bindings,
-    trail: Vec<(Slot, Option<Term>)>,
+    /// Inline for the few bindings and choices of a usual condition (each first push onto a
+    /// list was an allocation).
+    trail: SmallVec<[(Slot, Option<Term>); 4]>,
     goals: Goals,
-    choices: Vec<Choice>,
+    choices: SmallVec<[Choice; 2]>,
     state: State,
 }
 
@@ -110,11 +113,12 @@ impl Solver {
 
     pub fn new(formula: FormulaId, node: NodeId, bindings: Bindings) -> Solver {
         Solver {
+            formula,
             node,
             bindings,
-            trail: Vec::new(),
-            goals: push(Goal::Solve(formula), None),
-            choices: Vec::new(),
+            trail: SmallVec::new(),
+            goals: None,
+            choices: SmallVec::new(),
             state: State::Fresh,
         }
     }
@@ -128,7 +132,14 @@ impl Solver {
     pub fn next(&mut self, ctx: Ctx<'_>) -> Result<bool> {
         match self.state {
             State::Exhausted => return Ok(false),
-            State::Fresh => self.state = State::Running,
+            State::Fresh => {
+                // The formula itself is the first goal, run without a list node for it.
+                self.state = State::Running;
+                if !self.step(self.formula, ctx)? && !self.backtrack(ctx)? {
+                    self.state = State::Exhausted;
+                    return Ok(false);
+                }
+            }
             State::Running => {
                 if !self.backtrack(ctx)? {
                     self.state = State::Exhausted;

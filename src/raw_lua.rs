@@ -35,7 +35,7 @@ use mlua::{ffi, Lua, Table, Value};
 
 use crate::domain::{Domain, Named};
 use crate::protected::protected;
-use crate::term::{identical, Interner, StrId, Term, Tuple};
+use crate::term::{identical, AtomArgs, Interner, StrId, Term, Tuple};
 
 /// What is wrong with a value: `code` as the Lua `flatten` helper gave it (`"tuple"`: the
 /// i-th element is not a table, `"length"`: it has `j` elements, `"term"`: its j-th element
@@ -919,7 +919,7 @@ pub fn atom_query(
     atom: &Table,
     domain: &Domain,
     interner: &mut Interner,
-) -> Option<(u32, Vec<Option<Term>>)> {
+) -> Option<(u32, AtomArgs)> {
     lua.exec_raw_lua(|raw| {
         let state = raw.state();
         // SAFETY: as in `flatten`: room is made first, the atom is pushed and the stack
@@ -948,7 +948,7 @@ unsafe fn atom_query_at(
     atom: c_int,
     domain: &Domain,
     interner: &mut Interner,
-) -> Option<(u32, Vec<Option<Term>>)> {
+) -> Option<(u32, AtomArgs)> {
     let len = ffi::lua_rawlen(state, atom);
     if !(1..=2).contains(&len) {
         return None;
@@ -963,7 +963,7 @@ unsafe fn atom_query_at(
         return None;
     };
     let k = domain.fluents[fluent as usize].arity;
-    let mut args = vec![None; k];
+    let mut args: AtomArgs = smallvec::smallvec![None; k];
     if len == 2 {
         match ffi::lua_rawgeti(state, atom, 2) {
             ffi::LUA_TNIL => return None, // a hole: atom[2] is nil within the length

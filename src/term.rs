@@ -125,6 +125,9 @@ pub fn compare(a: Term, b: Term, interner: &Interner) -> Result<Ordering, String
     }
 }
 
+/// An atom's arguments as a query gives them (`None` where free): inline for the usual few.
+pub type AtomArgs = smallvec::SmallVec<[Option<Term>; 4]>;
+
 /// The hasher state of the maps and sets a call makes: one per thread, copied into each.
 /// `ahash::RandomState::new()` takes some 160 instructions, and one paper-elevator `Do`
 /// made about twenty maps and sets (the lowering of `s`, fluent cursors, edits).

@@ -10,7 +10,7 @@ use mlua::{Table, Value};
 use crate::domain::{Domain, Named};
 use crate::error::{Error, Result};
 use crate::lua_host::host_error as host;
-use crate::term::{Interner, StrId, Term};
+use crate::term::{AtomArgs, Interner, StrId};
 
 use super::read::{describe, expect_length, integer_value, raw, show_value, to_term};
 use super::Lowerer;
@@ -21,7 +21,7 @@ pub fn atom_query_in(
     atom: &Table,
     domain: &Domain,
     interner: &mut Interner,
-) -> Result<(u32, Vec<Option<Term>>)> {
+) -> Result<(u32, AtomArgs)> {
     let (len, name) = atom_name(atom, interner)?;
     let Some(Named::Fluent(fluent)) = domain.lookup(name) else {
         return Err(unknown_fluent(&interner.text(name)));
@@ -57,9 +57,9 @@ pub(super) fn atom_args(
     k: usize,
     name: StrId,
     interner: &mut Interner,
-) -> Result<Vec<Option<Term>>> {
+) -> Result<AtomArgs> {
     let args_value = if len == 2 { raw(atom, 2)? } else { Value::Nil };
-    let mut args = vec![None; k];
+    let mut args: AtomArgs = smallvec::smallvec![None; k];
     match args_value {
         Value::Nil => {}
         Value::Table(t) => {
@@ -103,7 +103,7 @@ pub(super) fn atom_args(
 impl Lowerer<'_> {
     /// The fluent and arguments of a `has_fval` atom (SPEC §10, §15 rule 24): `None` for a
     /// free argument.
-    pub fn atom_query(&mut self, atom: &Table) -> Result<(u32, Vec<Option<Term>>)> {
+    pub fn atom_query(&mut self, atom: &Table) -> Result<(u32, AtomArgs)> {
         let (len, name) = atom_name(atom, self.interner)?;
         let Some(fluent) = self.fluent_named(name)? else {
             return Err(unknown_fluent(&self.name_text(name)));
