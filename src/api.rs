@@ -336,8 +336,7 @@ fn default_env(lua: &Lua, shared: &Shared) -> Table {
         .axiom_envs
         .borrow()
         .last()
-        .cloned()
-        .flatten()
+        .and_then(|env| env.as_deref().cloned())
         .unwrap_or_else(|| lua.globals())
 }
 

@@ -26,7 +26,7 @@ use crate::domain::{Domain, Initially};
 use crate::error::Result;
 use crate::lower::initial_value;
 use crate::lua_host::{host_error as host, Helpers};
-use crate::raw_lua::{reads_unchanged, CheckStep, Expected};
+use crate::raw_lua::{reads_unchanged, value_is, CheckStep, Expected};
 use crate::read_log::{Key, Read};
 use crate::term::{identical, Interner};
 
@@ -79,6 +79,9 @@ const NATIVE_CHECK: bool = !cfg!(feature = "luajit");
 #[derive(Default)]
 pub struct LoweringCache {
     entries: RefCell<Vec<Entry>>,
+    /// The key `"initially"` as a Lua string, made once: reading a declaration's value with
+    /// it pushes no new string.
+    initially_key: RefCell<Option<mlua::LuaString>>,
 }
 
 impl LoweringCache {
@@ -128,7 +131,7 @@ impl LoweringCache {
         let lowered = entry.lowered.clone();
         entries.insert(0, entry);
         drop(entries);
-        Ok(Some(reread_values(lua, lowered)?))
+        Ok(Some(self.reread_values(lua, lowered)?))
     }
 
     /// Keeps a lowering made with the given reads.
@@ -164,37 +167,56 @@ impl LoweringCache {
     }
 }
 
-/// A kept lowering with its table-valued `initially` values read again. The domain is
-/// copied only when one of them differs from what it holds (a robot's loop rarely changes
-/// them between calls).
-fn reread_values(lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
-    let mut changed = Vec::new();
-    for (fluent, table) in &lowered.value_initially {
-        let value: Value = table.raw_get("initially").map_err(host)?;
-        let decl = &lowered.domain.fluents[*fluent as usize];
-        let (arity, name) = (decl.arity, decl.name);
-        // The name's bytes are shared, not copied: it is written out only in an error.
-        let bytes = lowered.interner.shared_bytes(name);
-        let text = || String::from_utf8_lossy(&bytes).into_owned();
-        let value = initial_value(lua, &value, arity, &text, &mut lowered.interner)?;
-        let same = match (&decl.initially, &value) {
-            (Initially::Value(Ok(old)), Ok(new)) => {
-                old.len() == new.len() && old.iter().zip(new).all(|(a, b)| identical(a, b))
+impl LoweringCache {
+    /// A kept lowering with its table-valued `initially` values read again. The domain is
+    /// copied only when one of them differs from what it holds (a robot's loop rarely changes
+    /// them between calls): a value is first compared in place with what the domain holds
+    /// (`raw_lua::value_is`, which makes nothing), and read in full only when it differs.
+    fn reread_values(&self, lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
+        let key = {
+            let mut key = self.initially_key.borrow_mut();
+            match &*key {
+                Some(k) => k.clone(),
+                None => {
+                    let k = lua.create_string("initially").map_err(host)?;
+                    *key = Some(k.clone());
+                    k
+                }
             }
-            _ => false,
         };
-        if !same {
-            changed.push((*fluent, value));
+        let mut changed = Vec::new();
+        for (fluent, table) in &lowered.value_initially {
+            let decl = &lowered.domain.fluents[*fluent as usize];
+            let (arity, name) = (decl.arity, decl.name);
+            if let Initially::Value(Ok(old)) = &decl.initially {
+                if value_is(lua, table, &key, arity, old, &lowered.interner) {
+                    continue;
+                }
+            }
+            let value: Value = table.raw_get(&key).map_err(host)?;
+            // The name's bytes are shared, not copied: it is written out only in an error.
+            let bytes = lowered.interner.shared_bytes(name);
+            let text = || String::from_utf8_lossy(&bytes).into_owned();
+            let value = initial_value(lua, &value, arity, &text, &mut lowered.interner)?;
+            let same = match (&decl.initially, &value) {
+                (Initially::Value(Ok(old)), Ok(new)) => {
+                    old.len() == new.len() && old.iter().zip(new).all(|(a, b)| identical(a, b))
+                }
+                _ => false,
+            };
+            if !same {
+                changed.push((*fluent, value));
+            }
         }
-    }
-    if !changed.is_empty() {
-        let mut domain = (*lowered.domain).clone();
-        for (fluent, value) in changed {
-            domain.fluents[fluent as usize].initially = Initially::Value(value);
+        if !changed.is_empty() {
+            let mut domain = (*lowered.domain).clone();
+            for (fluent, value) in changed {
+                domain.fluents[fluent as usize].initially = Initially::Value(value);
+            }
+            lowered.domain = Rc::new(domain);
         }
-        lowered.domain = Rc::new(domain);
+        Ok(lowered)
     }
-    Ok(lowered)
 }
 
 /// What was read of one table.

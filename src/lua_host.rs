@@ -64,12 +64,17 @@ pub struct Active {
 pub struct Shared {
     pub axiom_depth: Cell<u32>,
     /// Per running axiom, the env its helpers default to (`None`: the global table).
-    pub axiom_envs: RefCell<Vec<Option<Table>>>,
+    /// Shared, so that a call pushes a reference count, not a Lua reference.
+    pub axiom_envs: RefCell<Vec<Option<Rc<Table>>>>,
     pub active: RefCell<Vec<Active>>,
     /// Lowerings kept for the next calls with the same program and env.
     pub lowerings: crate::lowering_cache::LoweringCache,
     helpers: std::cell::OnceCell<Rc<Helpers>>,
 }
+
+/// The list room a new pooled situation table starts with (a robot's call, such as the
+/// paper's elevator, reaches depth 10).
+const SIT_ROOM: usize = 16;
 
 /// The Lua helpers through which axioms are called (`api.lua`), fetched once.
 pub struct Helpers {
@@ -137,7 +142,7 @@ pub struct LuaHost {
     lua: WeakLua,
     axioms: Table,
     message_of: Function,
-    env: Table,
+    env: Rc<Table>,
     /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
     /// axioms, and its situation tables are recognized. A helper's host (`holds`,
     /// `has_fval`) passes neither on (COMPATIBILITY item 18; its domain is partial).
@@ -226,7 +231,7 @@ impl LuaHost {
             lua: lua.weak(),
             axioms,
             message_of: helpers.message_of.clone(),
-            env,
+            env: Rc::new(env),
             search,
             shared,
             sits: RefCell::new(Vec::new()),
@@ -371,7 +376,12 @@ impl LuaHost {
             match sits.iter().position(|sit| sit.pinned == 0) {
                 Some(i) => i,
                 None => {
-                    let table = lua.create_table().map_err(host_error)?;
+                    // Room for the situation to grow without the table being resized at
+                    // every new length (each resize of its list part counts its keys).
+                    let depth = world.tree.borrow().depth(node) as usize;
+                    let table = lua
+                        .create_table_with_capacity(depth.max(SIT_ROOM), 0)
+                        .map_err(host_error)?;
                     sits.push(SitTable {
                         table,
                         node: crate::situation::ROOT,

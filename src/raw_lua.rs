@@ -910,6 +910,84 @@ unsafe fn is_expected(state: *mut ffi::lua_State, kind: c_int, expected: &Expect
     }
 }
 
+/// Whether `decl[key]` is, read raw, a list of exactly the tuples `tuples` (of `arity >= 1`
+/// terms each, identical: the same number subtypes and signs of zero), as `flatten` would read
+/// it; false when anything differs or is unusual (the caller then reads the value in full).
+pub fn value_is(
+    lua: &Lua,
+    decl: &Table,
+    key: &mlua::LuaString,
+    arity: usize,
+    tuples: &[Tuple],
+    interner: &Interner,
+) -> bool {
+    if arity == 0 {
+        return false;
+    }
+    lua.exec_raw_lua(|raw| {
+        let state = raw.state();
+        // SAFETY: room is made for the declaration, the key (then the value), a tuple and a
+        // term (lua_checkstack fails without raising); the pushes are of existing values, and
+        // the stack is restored before returning. Only raw reads, type queries and `lua_to*`
+        // on values of the matching type are made (`number_at`, `lua_tolstring` on a
+        // string), none of which can raise an error.
+        unsafe {
+            let top = ffi::lua_gettop(state);
+            if ffi::lua_checkstack(state, 5) == 0 {
+                return false;
+            }
+            if raw.push(decl).is_err() || raw.push(key).is_err() {
+                ffi::lua_settop(state, top);
+                return false;
+            }
+            let list = top + 2;
+            let same = ffi::lua_rawget(state, top + 1) == ffi::LUA_TTABLE
+                && ffi::lua_rawlen(state, list) == tuples.len()
+                && tuples.iter().enumerate().all(|(i, tuple)| {
+                    let same = ffi::lua_rawgeti(state, list, (i + 1) as ffi::lua_Integer)
+                        == ffi::LUA_TTABLE
+                        && ffi::lua_rawlen(state, -1) == arity
+                        && tuple.len() == arity
+                        && tuple.iter().enumerate().all(|(j, term)| {
+                            let kind = ffi::lua_rawgeti(state, -1, (j + 1) as ffi::lua_Integer);
+                            let same = term_is(state, kind, *term, interner);
+                            ffi::lua_settop(state, -2);
+                            same
+                        });
+                    ffi::lua_settop(state, list);
+                    same
+                });
+            ffi::lua_settop(state, top);
+            same
+        }
+    })
+}
+
+/// Whether the value on top of the stack, of Lua type `kind`, is the term `term` (identical).
+///
+/// # Safety
+/// `state` is a valid Lua state with a value of type `kind` on top.
+unsafe fn term_is(
+    state: *mut ffi::lua_State,
+    kind: c_int,
+    term: Term,
+    interner: &Interner,
+) -> bool {
+    match (kind, term) {
+        (ffi::LUA_TBOOLEAN, Term::Bool(b)) => (ffi::lua_toboolean(state, -1) != 0) == b,
+        (ffi::LUA_TNUMBER, Term::Int(_) | Term::Num(_)) => {
+            number_at(state, -1).is_some_and(|read| read.identical(&term))
+        }
+        (ffi::LUA_TSTRING, Term::Str(id)) => {
+            let mut len = 0usize;
+            // A string value: lua_tolstring neither converts nor allocates.
+            let p = ffi::lua_tolstring(state, -1, &mut len) as *const u8;
+            std::slice::from_raw_parts(p, len) == interner.bytes(id)
+        }
+        _ => false,
+    }
+}
+
 /// `has_fval`'s atom `{F, {t1, ..., tk}}` read raw (SPEC §10, §15 rule 24): the fluent and
 /// its arguments (`None` where free), or `None` when anything about it is unusual (a hole,
 /// a wrong length, an unknown or non-fluent name, a non-term, a non-nil element beyond
