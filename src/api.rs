@@ -19,7 +19,7 @@ use crate::eval::{Limits, Machine};
 use crate::formula::{check, Ctx};
 use crate::lower::{atom_query_in, describe, helper_env, read_opts, with_stack, Lowerer};
 use crate::lowering_cache::Lowered;
-use crate::lua_host::{host_error as host, Active, LuaHost, Running, Shared};
+use crate::lua_host::{host_error as host, Active, BaseStrings, LuaHost, Running, Shared};
 use crate::read_log::{unrecorded, Recording};
 use crate::situation::{NodeId, ROOT};
 use crate::term::{AtomArgs, Interner, Term};
@@ -174,6 +174,7 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
             let lowered = Lowered {
                 program: Rc::new(program_arena),
                 domain: Rc::new(domain),
+                strings: BaseStrings::new(interner.len()),
                 interner,
                 axioms,
                 root,
@@ -199,11 +200,19 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
         axioms,
         root,
         frame_size,
+        strings,
         ..
     } = lowered;
     let world = Rc::new(World::new(domain, interner));
     let start_node = grow(&world, start);
-    let host = Rc::new(LuaHost::new(lua, axioms, opts.env, true, shared)?);
+    let host = Rc::new(LuaHost::new(
+        lua,
+        axioms,
+        opts.env,
+        true,
+        shared,
+        Some(strings),
+    )?);
     let limits = Limits {
         max_steps: opts.max_steps,
         max_depth: opts.max_depth,
@@ -468,7 +477,7 @@ fn in_fresh_world<Q, R>(
     let (program, domain) = lowerer.into_parts();
     let world = Rc::new(World::new(Rc::new(domain), interner));
     let node = grow(&world, start);
-    let host = Rc::new(LuaHost::new(lua, axioms, env, false, shared.clone())?);
+    let host = Rc::new(LuaHost::new(lua, axioms, env, false, shared.clone(), None)?);
     let _running = Running::start(
         shared,
         Active {

@@ -25,7 +25,7 @@ use crate::ast::{Program, StmtId};
 use crate::domain::{Domain, Initially};
 use crate::error::Result;
 use crate::lower::initial_value;
-use crate::lua_host::{host_error as host, Helpers};
+use crate::lua_host::{host_error as host, BaseStrings, Helpers};
 use crate::raw_lua::{reads_unchanged, value_is, CheckStep, Expected};
 use crate::read_log::{Key, Read};
 use crate::term::{identical, Interner};
@@ -47,6 +47,8 @@ pub struct Lowered {
     /// The fluents whose `initially` is a value, with their declaration tables (the value
     /// is read again from there at every call).
     pub value_initially: Vec<(u32, Table)>,
+    /// The Lua strings of the interner's ids, shared by the calls that reuse this lowering.
+    pub strings: BaseStrings,
 }
 
 struct Entry {

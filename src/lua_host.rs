@@ -149,8 +149,11 @@ pub struct LuaHost {
     search: bool,
     shared: Rc<Shared>,
     sits: RefCell<Vec<SitTable>>,
-    /// The Lua strings made so far for interned strings, by `StrId`.
+    /// The Lua strings made so far for interned strings, by `StrId`, but for the ids `base`
+    /// holds.
     strings: RefCell<Vec<Option<mlua::LuaString>>>,
+    /// The Lua strings of the ids its lowering interned, shared by every call that reuses it.
+    base: Option<BaseStrings>,
     /// By fluent (the first [`MAX_KEPT`]): the value an effect axiom returned, when it is
     /// still the `prev` list it was given, with only that list's tuples (`raw_lua::Ours`).
     /// The fluent store hands it back as the next `prev` of that fluent when nothing came
@@ -218,6 +221,31 @@ impl Drop for CallGuard<'_> {
     }
 }
 
+/// The Lua strings of a lowering's interned strings (ids `0..len`), made as calls that reuse
+/// the lowering need them and kept for the next: those ids stand for the same bytes in every
+/// such call (each searches with a copy of the lowering's interner, which only grows), so a
+/// robot's loop does not make the program's strings again at every call.
+#[derive(Clone, Default)]
+pub struct BaseStrings {
+    strings: Rc<RefCell<Vec<Option<mlua::LuaString>>>>,
+    len: usize,
+}
+
+impl BaseStrings {
+    /// The strings of the ids `0..len` (at most the first [`BASE_CACHED`]), none made yet.
+    pub fn new(len: usize) -> BaseStrings {
+        BaseStrings {
+            strings: Rc::default(),
+            len: len.min(BASE_CACHED),
+        }
+    }
+}
+
+/// How many strings of a lowering are kept from one call to the next: each kept lowering
+/// ([`crate::lowering_cache::CAPACITY`]) holds references to at most this many, within the
+/// references Lua 5.1 and LuaJIT allow (see [`MAX_CACHED`]).
+const BASE_CACHED: usize = 256;
+
 impl LuaHost {
     pub fn new(
         lua: &Lua,
@@ -225,6 +253,7 @@ impl LuaHost {
         env: Table,
         search: bool,
         shared: Rc<Shared>,
+        base: Option<BaseStrings>,
     ) -> Result<LuaHost> {
         let helpers = shared.helpers(lua)?;
         Ok(LuaHost {
@@ -236,8 +265,17 @@ impl LuaHost {
             shared,
             sits: RefCell::new(Vec::new()),
             strings: RefCell::new(Vec::new()),
+            base,
             kept: RefCell::new(Vec::new()),
         })
+    }
+
+    /// The cache that holds the string of id `index`, and where in it.
+    fn cache_of(&self, index: usize) -> (&RefCell<Vec<Option<mlua::LuaString>>>, usize) {
+        match &self.base {
+            Some(base) if index < base.len => (&base.strings, index),
+            _ => (&self.strings, index),
+        }
     }
 
     pub fn env(&self) -> &Table {
@@ -279,7 +317,8 @@ impl LuaHost {
             return Self::term_value(lua, world, term);
         };
         let index = id.0 as usize;
-        if let Some(Some(s)) = self.strings.borrow().get(index) {
+        let (cache, at) = self.cache_of(index);
+        if let Some(Some(s)) = cache.borrow().get(at) {
             return Ok(Value::String(s.clone()));
         }
         let string = lua
@@ -288,11 +327,11 @@ impl LuaHost {
         if index >= MAX_CACHED {
             return Ok(Value::String(string));
         }
-        let mut strings = self.strings.borrow_mut();
-        if strings.len() <= index {
-            strings.resize(index + 1, None);
+        let mut strings = cache.borrow_mut();
+        if strings.len() <= at {
+            strings.resize(at + 1, None);
         }
-        strings[index] = Some(string.clone());
+        strings[at] = Some(string.clone());
         Ok(Value::String(string))
     }
 
@@ -434,7 +473,8 @@ impl LuaHost {
         let mut uncached = Vec::new();
         for term in args {
             let Term::Str(id) = *term else { continue };
-            let cached = matches!(self.strings.borrow().get(id.0 as usize), Some(Some(_)));
+            let (cache, at) = self.cache_of(id.0 as usize);
+            let cached = matches!(cache.borrow().get(at), Some(Some(_)));
             if cached {
                 continue;
             }
@@ -485,23 +525,32 @@ impl LuaHost {
                     raw.push(&self.axioms)?;
                     ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
                     ffi::lua_remove(state, -2);
-                    let strings = self.strings.borrow();
+                    let own = self.strings.borrow();
+                    let base = self.base.as_ref().map(|b| (b.strings.borrow(), b.len));
                     let mut uncached = uncached.iter();
                     for term in args {
                         match *term {
                             Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
                             Term::Int(i) => ffi::lua_pushinteger(state, i),
                             Term::Num(x) => ffi::lua_pushnumber(state, x),
-                            Term::Str(id) => match strings.get(id.0 as usize) {
-                                Some(Some(s)) => raw.push(s)?,
-                                _ => match uncached.next() {
-                                    Some(s) => raw.push(s)?,
-                                    None => ffi::lua_pushnil(state), // cannot happen
-                                },
-                            },
+                            Term::Str(id) => {
+                                let index = id.0 as usize;
+                                let cached = match &base {
+                                    Some((strings, len)) if index < *len => strings.get(index),
+                                    _ => own.get(index),
+                                };
+                                match cached {
+                                    Some(Some(s)) => raw.push(s)?,
+                                    _ => match uncached.next() {
+                                        Some(s) => raw.push(s)?,
+                                        None => ffi::lua_pushnil(state), // cannot happen
+                                    },
+                                }
+                            }
                         }
                     }
-                    drop(strings);
+                    drop(own);
+                    drop(base);
                     if let Some(prev) = prev {
                         raw.push_value(prev)?;
                     }

@@ -176,6 +176,15 @@ impl Interner {
     }
 
     /// The string as text for messages (lossy for bytes that are not UTF-8).
+    /// How many strings are interned (their ids are `0..len`).
+    pub fn len(&self) -> usize {
+        self.strings.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.strings.is_empty()
+    }
+
     /// The bytes of `id`, shared with the interner.
     pub fn shared_bytes(&self, id: StrId) -> Rc<[u8]> {
         self.strings[id.0 as usize].clone()

@@ -295,3 +295,45 @@ fn solutions_iterator_keeps_its_snapshot_when_the_cache_is_reused() -> mlua::Res
     assert_eq!(counts.1, 6, "a new call did not see the change");
     Ok(())
 }
+
+/// The Lua strings of a reused lowering's own names are kept from one call to the next
+/// (lua_host.rs, `BaseStrings`), while a string a search makes (here from an effect axiom) is
+/// its own: a `Do` that runs between two steps of a `solutions` iterator over the same
+/// program, and makes a different new string, must not change what the iterator's axioms are
+/// given.
+#[test]
+fn a_search_keeps_its_own_new_strings_while_another_reuses_the_lowering() -> mlua::Result<()> {
+    let lua = lua()?;
+    let given: String = eval(
+        &lua,
+        r##"
+        local golog = require "golog"
+        D_fluents = Set{"tag"}
+        D_act = Set{"make", "say", "say_again"}
+        D_proc = {}
+        tag = {name = "tag", arity = 1, initially = {}}
+        function tag.make(prev) return {{next_tag}} end
+        make = {name = "make", Poss = function() return true end}
+        heard = {}
+        say = {name = "say", Poss = function(x) heard[#heard + 1] = "say " .. x; return true end}
+        say_again = {name = "say_again",
+          Poss = function(x) heard[#heard + 1] = "again " .. x; return true end}
+        prog = {{"make", {}}, {"pi", {"x"}, {{"?", {"tag", {"x"}}},
+          {"#", {"say", {"x"}}, {"say_again", {"x"}}}}}}
+        next_tag = "at lowering"
+        Do(prog, {})                      -- lowers
+        next_tag = "first new"
+        local it = golog.solutions(prog, {})
+        it()                              -- say("first new")
+        next_tag = "second new"
+        Do(prog, {})                      -- reuses the lowering: say("second new")
+        it()                              -- the iterator again: say_again("first new")
+        return table.concat(heard, "; ")
+        "##,
+    )?;
+    assert_eq!(
+        given, "say at lowering; say first new; say second new; again first new",
+        "an axiom was given another search's string"
+    );
+    Ok(())
+}
