@@ -23,7 +23,7 @@ use crate::lua_host::{host_error as host, Active, BaseStrings, LuaHost, Running,
 use crate::read_log::{unrecorded, Recording};
 use crate::situation::{NodeId, ROOT};
 use crate::term::{AtomArgs, Interner, Term};
-use crate::world::World;
+use crate::world::{Spare, World};
 
 /// The Lua half of the module (`api.lua`): the wrappers that raise the Rust functions'
 /// errors at the caller's position, `Set`, `Retract` and `Member`, and the helpers the Rust
@@ -113,6 +113,8 @@ fn table_or_nil(v: &Value, n: usize, fname: &str) -> Result<()> {
 struct Prepared {
     machine: Machine,
     host: Rc<LuaHost>,
+    /// Where the world goes back when the call is done with it.
+    spare: Spare,
 }
 
 /// Whether `s` stands for S0 as `read_situation` reads it: `nil`, or a table of raw length 0
@@ -175,6 +177,7 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
                 program: Rc::new(program_arena),
                 domain: Rc::new(domain),
                 strings: BaseStrings::new(interner.len()),
+                spare: Spare::default(),
                 interner,
                 axioms,
                 root,
@@ -201,9 +204,10 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
         root,
         frame_size,
         strings,
+        spare,
         ..
     } = lowered;
-    let world = Rc::new(World::new(domain, interner));
+    let world = Rc::new(spare.world(domain, interner));
     let start_node = grow(&world, start);
     let host = Rc::new(LuaHost::new(
         lua,
@@ -218,7 +222,11 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
         max_depth: opts.max_depth,
     };
     let machine = Machine::new(program, world, root, frame_size, start_node, limits);
-    Ok(Prepared { machine, host })
+    Ok(Prepared {
+        machine,
+        host,
+        spare,
+    })
 }
 
 /// Per axiom of the table (index 0 unused), how many arguments it can see
@@ -277,10 +285,14 @@ fn grow(world: &World, actions: Vec<(u32, Rc<[Term]>)>) -> NodeId {
 }
 
 fn do_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
-    let Prepared { mut machine, host } = prepare(lua, args, "Do")?;
+    let Prepared {
+        mut machine,
+        host,
+        spare,
+    } = prepare(lua, args, "Do")?;
     let shared = shared(lua);
     let world = machine.world().clone();
-    let _running = Running::start(
+    let running = Running::start(
         &shared,
         Active {
             world: world.clone(),
@@ -292,11 +304,18 @@ fn do_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
         None => (machine.longest(), true),
     };
     let s2 = host.situation_table(lua, &world, node)?;
+    // The world goes back for the next call when nothing holds it any more (an axiom
+    // cannot keep it: it is held only by this call's search, host and guard).
+    drop((running, machine, host));
+    if let Ok(world) = Rc::try_unwrap(world) {
+        spare.keep(world);
+    }
     Ok(vec![Value::Table(s2), Value::Boolean(failure)])
 }
 
 fn solutions_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
-    let Prepared { machine, host } = prepare(lua, args, "solutions")?;
+    // An iterator's world is its own until the iterator goes: it is not handed back.
+    let Prepared { machine, host, .. } = prepare(lua, args, "solutions")?;
     let state = std::cell::RefCell::new(Some(machine));
     let step = lua
         .create_function(move |lua, ()| {

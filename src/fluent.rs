@@ -85,6 +85,15 @@ impl Cursor {
         }
     }
 
+    /// Makes this cursor a new one (no value computed; the sentinel only), keeping its room.
+    fn reset(&mut self) {
+        self.node = None;
+        self.slots.truncate(1);
+        self.slots[SENTINEL as usize].prev = SENTINEL;
+        self.slots[SENTINEL as usize].next = SENTINEL;
+        self.index.clear();
+    }
+
     fn unlink(&mut self, slot: u32) {
         let Slot { prev, next, .. } = self.slots[slot as usize];
         self.slots[prev as usize].next = next;
@@ -247,6 +256,13 @@ impl Default for Edits {
 }
 
 impl Edits {
+    /// Makes this list empty, as `Edits::default()`, keeping its room.
+    fn reset(&mut self) {
+        self.first.clear();
+        self.entries.clear();
+        self.free = NO_ENTRY;
+    }
+
     fn get(&self, node: NodeId, fluent: FluentId) -> Option<&Edit> {
         let mut at = *self.first.get(node as usize)?;
         while at != NO_ENTRY {
@@ -320,6 +336,21 @@ impl FluentStore {
                 .collect(),
             edits: RefCell::new(Edits::default()),
             kept: (0..n_fluents).map(|_| Cell::new(None)).collect(),
+        }
+    }
+
+    /// Makes this store what `FluentStore::new(n_fluents)` makes, keeping its room.
+    pub fn reset(&mut self, n_fluents: usize) {
+        if self.cursors.len() != n_fluents {
+            *self = FluentStore::new(n_fluents);
+            return;
+        }
+        for cursor in &mut self.cursors {
+            cursor.get_mut().reset();
+        }
+        self.edits.get_mut().reset();
+        for kept in &self.kept {
+            kept.set(None);
         }
     }
 

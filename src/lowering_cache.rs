@@ -29,6 +29,7 @@ use crate::lua_host::{host_error as host, BaseStrings, Helpers};
 use crate::raw_lua::{reads_unchanged, value_is, CheckStep, Expected};
 use crate::read_log::{Key, Read};
 use crate::term::{identical, Interner};
+use crate::world::Spare;
 
 /// How many lowerings are kept (per Lua state).
 pub const CAPACITY: usize = 4;
@@ -49,6 +50,8 @@ pub struct Lowered {
     pub value_initially: Vec<(u32, Table)>,
     /// The Lua strings of the interner's ids, shared by the calls that reuse this lowering.
     pub strings: BaseStrings,
+    /// A world a finished call left, for the next (shared by the copies of this lowering).
+    pub spare: Spare,
 }
 
 struct Entry {

@@ -81,6 +81,18 @@ impl Tree {
         (self.nodes.len() - 1) as NodeId
     }
 
+    /// Makes this tree a new one (only the root; the next serial 1), keeping its room.
+    pub fn reset(&mut self) {
+        self.nodes.truncate(1);
+        self.terms.clear();
+        self.next_serial = 1;
+    }
+
+    /// How many nodes the tree has room for without growing.
+    pub fn room(&self) -> usize {
+        self.nodes.capacity()
+    }
+
     /// How many nodes there are: ids `0..node_count()`.
     pub fn node_count(&self) -> u32 {
         self.nodes.len() as u32

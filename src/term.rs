@@ -176,6 +176,12 @@ impl Interner {
     }
 
     /// The string as text for messages (lossy for bytes that are not UTF-8).
+    /// Makes this interner a copy of `other`, reusing its room.
+    pub fn copy_from(&mut self, other: &Interner) {
+        self.strings.clone_from(&other.strings);
+        (*self.ids).clone_from(&*other.ids);
+    }
+
     /// How many strings are interned (their ids are `0..len`).
     pub fn len(&self) -> usize {
         self.strings.len()

@@ -69,4 +69,46 @@ impl World {
             fluents: FluentStore::new(n_fluents),
         }
     }
+
+    /// Makes this world what `World::new(domain, interner.clone())` makes, keeping the room
+    /// its lists and maps have: a robot's loop of `Do` calls reuses one world (`Spare`).
+    pub fn reset(&mut self, domain: Rc<Domain>, interner: &Interner) {
+        self.tree.get_mut().reset();
+        self.interner.get_mut().copy_from(interner);
+        self.fluents.reset(domain.fluents.len());
+        self.domain = domain;
+    }
+}
+
+/// The largest tree (in nodes it has room for) whose world is kept for the next call.
+pub const SPARE_NODES: usize = 1024;
+
+/// A world left by a finished `Do`, kept for the next call that reuses the same lowering:
+/// shared by the copies of that lowering, empty while a call uses it (or never filled).
+#[derive(Clone, Default)]
+pub struct Spare(Rc<RefCell<Option<World>>>);
+
+impl Spare {
+    /// A world for a call: the kept one reset to `domain` and `interner`, or a new one.
+    pub fn world(&self, domain: Rc<Domain>, interner: Interner) -> World {
+        match self.0.borrow_mut().take() {
+            Some(mut world) => {
+                world.reset(domain, &interner);
+                world
+            }
+            None => World::new(domain, interner),
+        }
+    }
+
+    /// Keeps `world` for the next call (when none is kept already, and unless its tree grew
+    /// past [`SPARE_NODES`]: the room a large search took is given back).
+    pub fn keep(&self, world: World) {
+        if world.tree.borrow().room() > SPARE_NODES {
+            return;
+        }
+        let mut slot = self.0.borrow_mut();
+        if slot.is_none() {
+            *slot = Some(world);
+        }
+    }
 }
