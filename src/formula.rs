@@ -101,6 +101,11 @@ fn value(operand: Operand, bindings: &[Option<Term>]) -> Option<Term> {
     }
 }
 
+/// An atom's arguments when every one is bound (inline for the usual few), else `None`.
+fn ground(args: &[Operand], bindings: &[Option<Term>]) -> Option<SmallVec<[Term; 4]>> {
+    args.iter().map(|a| value(*a, bindings)).collect()
+}
+
 impl Solver {
     /// The solver, boxed with its lists cut to their length, to be kept in a choice point
     /// until the search backtracks into it (a long execution keeps one per loop iteration).
@@ -259,17 +264,13 @@ impl Solver {
         let bindings = &self.bindings;
         match ctx.program.formula(formula) {
             Formula::Const(b) => Ok(*b),
-            Formula::Atom { fluent, args } => {
-                let ground: Option<SmallVec<[Term; 4]>> =
-                    args.iter().map(|a| value(*a, bindings)).collect();
-                match ground {
-                    Some(tuple) => ctx
-                        .world
-                        .fluents
-                        .contains(ctx.world, ctx.host, *fluent, self.node, &tuple),
-                    None => self.enumerate_atom(formula, None, ctx),
-                }
-            }
+            Formula::Atom { fluent, args } => match ground(args, bindings) {
+                Some(tuple) => ctx
+                    .world
+                    .fluents
+                    .contains(ctx.world, ctx.host, *fluent, self.node, &tuple),
+                None => self.enumerate_atom(formula, None, ctx),
+            },
             Formula::And(parts) => {
                 for part in parts.iter().rev() {
                     self.goals = push(Goal::Solve(*part), self.goals.take());
@@ -389,17 +390,12 @@ pub fn check(
     // A ground atom (a test or condition such as `currentFloor(N)` with N bound) is one
     // lookup: no solver is made for it.
     if let Formula::Atom { fluent, args } = ctx.program.formula(formula) {
-        let mut tuple: SmallVec<[Term; 4]> = SmallVec::with_capacity(args.len());
-        for arg in args.iter() {
-            match value(*arg, bindings) {
-                Some(term) => tuple.push(term),
-                None => return Solver::new(formula, node, bindings.to_vec()).next(ctx),
-            }
+        if let Some(tuple) = ground(args, bindings) {
+            return ctx
+                .world
+                .fluents
+                .contains(ctx.world, ctx.host, *fluent, node, &tuple);
         }
-        return ctx
-            .world
-            .fluents
-            .contains(ctx.world, ctx.host, *fluent, node, &tuple);
     }
     Solver::new(formula, node, bindings.to_vec()).next(ctx)
 }

@@ -28,7 +28,7 @@ use crate::lower::initial_value;
 use crate::lua_host::{host_error as host, BaseStrings, Helpers};
 use crate::raw_lua::{reads_unchanged, value_is, CheckStep, Expected};
 use crate::read_log::{Key, Read};
-use crate::term::{identical, Interner};
+use crate::term::{identical, Interner, Term};
 use crate::world::Spare;
 
 /// How many lowerings are kept (per Lua state).
@@ -170,14 +170,15 @@ impl LoweringCache {
         entries.truncate(CAPACITY);
         Ok(())
     }
-}
 
-impl LoweringCache {
     /// A kept lowering with its table-valued `initially` values read again. The domain is
     /// copied only when one of them differs from what it holds (a robot's loop rarely changes
     /// them between calls): a value is first compared in place with what the domain holds
     /// (`raw_lua::value_is`, which makes nothing), and read in full only when it differs.
     fn reread_values(&self, lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
+        if lowered.value_initially.is_empty() {
+            return Ok(lowered);
+        }
         let key = {
             let mut key = self.initially_key.borrow_mut();
             match &*key {
@@ -374,8 +375,8 @@ fn expected(value: &Value, kind: i64) -> Expected {
     match value {
         Value::Nil => Expected::Nil,
         Value::Boolean(b) => Expected::Boolean(*b),
-        Value::Integer(i) => Expected::Integer(*i),
-        Value::Number(f) => Expected::Float(f.to_bits()),
+        Value::Integer(i) => Expected::Number(Term::Int(*i)),
+        Value::Number(f) => Expected::Number(Term::Num(*f)),
         Value::String(s) => Expected::String(s.as_bytes().to_vec().into()),
         Value::Table(_) => object(ffi::LUA_TTABLE),
         Value::Function(_) => object(ffi::LUA_TFUNCTION),

@@ -270,11 +270,12 @@ impl LuaHost {
         })
     }
 
-    /// The cache that holds the string of id `index`, and where in it.
-    fn cache_of(&self, index: usize) -> (&RefCell<Vec<Option<mlua::LuaString>>>, usize) {
+    /// The cache that holds the string of id `index` (at `index`): the lowering's for the
+    /// ids it interned, this host's own for the others.
+    fn cache_of(&self, index: usize) -> &RefCell<Vec<Option<mlua::LuaString>>> {
         match &self.base {
-            Some(base) if index < base.len => (&base.strings, index),
-            _ => (&self.strings, index),
+            Some(base) if index < base.len => &base.strings,
+            _ => &self.strings,
         }
     }
 
@@ -317,8 +318,8 @@ impl LuaHost {
             return Self::term_value(lua, world, term);
         };
         let index = id.0 as usize;
-        let (cache, at) = self.cache_of(index);
-        if let Some(Some(s)) = cache.borrow().get(at) {
+        let cache = self.cache_of(index);
+        if let Some(Some(s)) = cache.borrow().get(index) {
             return Ok(Value::String(s.clone()));
         }
         let string = lua
@@ -328,10 +329,10 @@ impl LuaHost {
             return Ok(Value::String(string));
         }
         let mut strings = cache.borrow_mut();
-        if strings.len() <= at {
-            strings.resize(at + 1, None);
+        if strings.len() <= index {
+            strings.resize(index + 1, None);
         }
-        strings[at] = Some(string.clone());
+        strings[index] = Some(string.clone());
         Ok(Value::String(string))
     }
 
@@ -473,8 +474,8 @@ impl LuaHost {
         let mut uncached = Vec::new();
         for term in args {
             let Term::Str(id) = *term else { continue };
-            let (cache, at) = self.cache_of(id.0 as usize);
-            let cached = matches!(cache.borrow().get(at), Some(Some(_)));
+            let index = id.0 as usize;
+            let cached = matches!(self.cache_of(index).borrow().get(index), Some(Some(_)));
             if cached {
                 continue;
             }
@@ -525,8 +526,6 @@ impl LuaHost {
                     raw.push(&self.axioms)?;
                     ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
                     ffi::lua_remove(state, -2);
-                    let own = self.strings.borrow();
-                    let base = self.base.as_ref().map(|b| (b.strings.borrow(), b.len));
                     let mut uncached = uncached.iter();
                     for term in args {
                         match *term {
@@ -535,11 +534,7 @@ impl LuaHost {
                             Term::Num(x) => ffi::lua_pushnumber(state, x),
                             Term::Str(id) => {
                                 let index = id.0 as usize;
-                                let cached = match &base {
-                                    Some((strings, len)) if index < *len => strings.get(index),
-                                    _ => own.get(index),
-                                };
-                                match cached {
+                                match self.cache_of(index).borrow().get(index) {
                                     Some(Some(s)) => raw.push(s)?,
                                     _ => match uncached.next() {
                                         Some(s) => raw.push(s)?,
@@ -549,8 +544,6 @@ impl LuaHost {
                             }
                         }
                     }
-                    drop(own);
-                    drop(base);
                     if let Some(prev) = prev {
                         raw.push_value(prev)?;
                     }

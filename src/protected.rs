@@ -66,9 +66,7 @@ pub unsafe fn string_at(state: *mut ffi::lua_State, index: c_int) -> String {
     if ffi::lua_type(state, index) != ffi::LUA_TSTRING {
         return "an error that is not a string".to_string();
     }
-    let mut len = 0usize;
-    let bytes = ffi::lua_tolstring(state, index, &mut len) as *const u8;
-    String::from_utf8_lossy(std::slice::from_raw_parts(bytes, len)).into_owned()
+    String::from_utf8_lossy(crate::raw_lua::string_bytes(state, index)).into_owned()
 }
 
 /// Pushes `run_job`; false when it is not there (then what was pushed is not a function).

@@ -95,6 +95,18 @@ unsafe fn number_at(state: *mut ffi::lua_State, index: c_int) -> Option<Term> {
     (!n.is_nan()).then_some(Term::Num(n))
 }
 
+/// The bytes of the string at `index`, valid while the string stays on the stack.
+///
+/// # Safety
+/// `state` is a valid Lua state with a string (not a number, which `lua_tolstring` would
+/// convert) at `index`.
+pub unsafe fn string_bytes<'a>(state: *mut ffi::lua_State, index: c_int) -> &'a [u8] {
+    let mut len = 0usize;
+    // A string value: lua_tolstring neither converts nor allocates.
+    let bytes = ffi::lua_tolstring(state, index, &mut len) as *const u8;
+    std::slice::from_raw_parts(bytes, len)
+}
+
 /// The term at `index`, whose Lua type is `kind`, or `None` when the value there is not a
 /// term (SPEC §3, rule 14: a string, a boolean or a number that is not NaN).
 ///
@@ -109,14 +121,7 @@ unsafe fn term_at(
     match kind {
         ffi::LUA_TBOOLEAN => Some(Term::Bool(ffi::lua_toboolean(state, index) != 0)),
         ffi::LUA_TNUMBER => number_at(state, index),
-        ffi::LUA_TSTRING => {
-            let mut len = 0usize;
-            // A string value: lua_tolstring neither converts nor allocates.
-            let bytes = ffi::lua_tolstring(state, index, &mut len) as *const u8;
-            Some(Term::Str(
-                interner.intern(std::slice::from_raw_parts(bytes, len)),
-            ))
-        }
+        ffi::LUA_TSTRING => Some(Term::Str(interner.intern(string_bytes(state, index)))),
         _ => None,
     }
 }
@@ -730,8 +735,9 @@ pub enum Expected {
     /// reads list holds it, so no other object can have the address).
     Object(c_int, usize),
     String(Box<[u8]>),
-    Integer(i64),
-    Float(u64),
+    /// A number: the same term as `number_at` reads it (the same subtype, the same bits; NaN,
+    /// which is no term, never the same, as in the `unchanged` loop).
+    Number(Term),
     /// Any table (a table-valued `initially`, whose contents are read again at every call).
     AnyTable,
     /// A value the check cannot compare: never the same (the call lowers afresh).
@@ -875,35 +881,11 @@ unsafe fn is_expected(state: *mut ffi::lua_State, kind: c_int, expected: &Expect
             kind == object_kind && ffi::lua_topointer(state, -1) as usize == address
         }
         Expected::String(ref bytes) => {
-            kind == ffi::LUA_TSTRING && {
-                let mut len = 0usize;
-                // A string value: lua_tolstring neither converts nor allocates.
-                let p = ffi::lua_tolstring(state, -1, &mut len) as *const u8;
-                std::slice::from_raw_parts(p, len) == &bytes[..]
-            }
+            kind == ffi::LUA_TSTRING && string_bytes(state, -1) == &bytes[..]
         }
-        #[cfg(feature = "lua54")]
-        Expected::Integer(i) => {
+        Expected::Number(term) => {
             kind == ffi::LUA_TNUMBER
-                && ffi::lua_isinteger(state, -1) != 0
-                && ffi::lua_tointeger(state, -1) == i
-        }
-        #[cfg(feature = "lua54")]
-        Expected::Float(bits) => {
-            kind == ffi::LUA_TNUMBER
-                && ffi::lua_isinteger(state, -1) == 0
-                && ffi::lua_tonumber(state, -1).to_bits() == bits
-        }
-        // Numbers are floats on Lua 5.1 and LuaJIT; an integer is one read as such
-        // (`number_at`): an integral float other than -0.0.
-        #[cfg(not(feature = "lua54"))]
-        Expected::Integer(i) => {
-            kind == ffi::LUA_TNUMBER
-                && ffi::lua_tonumber(state, -1).to_bits() == (i as f64).to_bits()
-        }
-        #[cfg(not(feature = "lua54"))]
-        Expected::Float(bits) => {
-            kind == ffi::LUA_TNUMBER && ffi::lua_tonumber(state, -1).to_bits() == bits
+                && number_at(state, -1).is_some_and(|read| read.identical(&term))
         }
         Expected::AnyTable => kind == ffi::LUA_TTABLE,
         Expected::Never => false,
@@ -978,12 +960,7 @@ unsafe fn term_is(
         (ffi::LUA_TNUMBER, Term::Int(_) | Term::Num(_)) => {
             number_at(state, -1).is_some_and(|read| read.identical(&term))
         }
-        (ffi::LUA_TSTRING, Term::Str(id)) => {
-            let mut len = 0usize;
-            // A string value: lua_tolstring neither converts nor allocates.
-            let p = ffi::lua_tolstring(state, -1, &mut len) as *const u8;
-            std::slice::from_raw_parts(p, len) == interner.bytes(id)
-        }
+        (ffi::LUA_TSTRING, Term::Str(id)) => string_bytes(state, -1) == interner.bytes(id),
         _ => false,
     }
 }
@@ -1034,9 +1011,7 @@ unsafe fn atom_query_at(
     if ffi::lua_rawgeti(state, atom, 1) != ffi::LUA_TSTRING {
         return None;
     }
-    let mut n = 0usize;
-    let bytes = ffi::lua_tolstring(state, -1, &mut n) as *const u8;
-    let name = interner.lookup(std::slice::from_raw_parts(bytes, n))?;
+    let name = interner.lookup(string_bytes(state, -1))?;
     let Some(Named::Fluent(fluent)) = domain.lookup(name) else {
         return None;
     };
