@@ -25,7 +25,7 @@ use crate::ast::FluentId;
 use crate::error::{Error, Result};
 use crate::situation::{NodeId, Tree};
 use crate::term::{hash_state, identical, Term, Tuple};
-use crate::world::{Host, World};
+use crate::world::{EffectValue, Host, World};
 
 /// Up to this many tuples, an edit's removed slots and new tuples are checked for repeats by
 /// a scan instead of a hash set (a robot's action changes a tuple or two: the set's hasher
@@ -157,13 +157,30 @@ impl Cursor {
     /// The edit that turns the current value into `new` (duplicates in `new` are dropped,
     /// SPEC §4): keep the current tuples that `new` starts with, in order, remove the other
     /// current ones, append the rest of `new`. Kept tuples must be identical, not only
-    /// equal (`{2}` replaces `{2.0}`: terms come back as given, rule 14). The kept tuples are distinct (they are
-    /// current), so only the appended ones need checking for duplicates.
-    fn diff(&self, new: Vec<Tuple>) -> Edit {
+    /// equal (`{2}` replaces `{2.0}`: terms come back as given, rule 14); a kept one that is
+    /// not the current tuple itself is replaced in `new` by it, so that `new`'s tuples are
+    /// the value's. The kept tuples are distinct (they are current), so only the appended
+    /// ones need checking for duplicates.
+    ///
+    /// `within`: `new`'s tuples are current tuples themselves (`Rc::ptr_eq`), in the current
+    /// order, some left out. Then once as many were removed as `new` is shorter, the rest of
+    /// the current value is the rest of `new` and is not walked (elevator(F)'s turnoff drops
+    /// the first of up to F tuples).
+    fn diff(&self, new: &mut [Tuple], within: bool) -> Edit {
         let mut kept = 0;
         let mut removed: SmallVec<[(u32, Tuple); FEW]> = SmallVec::new();
+        let left_out = within
+            .then(|| self.index.len().checked_sub(new.len()))
+            .flatten();
         for (slot, tuple) in self.iter() {
-            if kept < new.len() && (Rc::ptr_eq(&new[kept], tuple) || identical(&new[kept], tuple)) {
+            if left_out == Some(removed.len()) {
+                kept = new.len();
+                break;
+            }
+            if kept < new.len() && Rc::ptr_eq(&new[kept], tuple) {
+                kept += 1;
+            } else if kept < new.len() && identical(&new[kept], tuple) {
+                new[kept] = tuple.clone();
                 kept += 1;
             } else {
                 removed.push((slot, tuple.clone()));
@@ -182,20 +199,20 @@ impl Cursor {
         let mut appended: Vec<Tuple> = Vec::with_capacity(rest);
         let mut seen: Option<AHashSet<Tuple>> =
             (rest > FEW).then(|| AHashSet::with_capacity_and_hasher(rest, hash_state()));
-        for tuple in new.into_iter().skip(kept) {
+        for tuple in new.iter().skip(kept) {
             let duplicate_of_kept = self
                 .index
-                .get(&tuple)
+                .get(tuple)
                 .is_some_and(|slot| !was_removed(*slot));
             if duplicate_of_kept {
                 continue;
             }
             let first = match &mut seen {
                 Some(seen) => seen.insert(tuple.clone()),
-                None => !appended.contains(&tuple),
+                None => !appended.contains(tuple),
             };
             if first {
-                appended.push(tuple);
+                appended.push(tuple.clone());
             }
         }
         Edit {
@@ -318,10 +335,17 @@ impl Edits {
 pub struct FluentStore {
     cursors: Vec<RefCell<Cursor>>,
     edits: RefCell<Edits>,
-    /// Per fluent, the node of the last edit computed, when the host kept a copy of the
-    /// value there (`Host::effect`). Every edit computed replaces it, so when it is an
-    /// ancestor of (or is) a node, no edit of the fluent lies between: the value is the same.
-    kept: Vec<Cell<Option<NodeId>>>,
+    /// Per fluent, the node of the last edit computed and the value there, when the host kept
+    /// a copy of it (`Host::effect`). Every edit computed replaces it, so when it is an
+    /// ancestor of (or is) a node, no edit of the fluent lies between: the value is the same,
+    /// and it is the next `prev` (the cursor's own tuples, in its order).
+    kept: Vec<Cell<Option<Kept>>>,
+}
+
+/// A value the host kept a copy of: the node of its edit and its tuples, the cursor's own.
+struct Kept {
+    node: NodeId,
+    value: Vec<Tuple>,
 }
 
 fn busy() -> Error {
@@ -421,21 +445,31 @@ impl FluentStore {
                 };
                 // The arguments are copied out: no borrow of the tree is held while the axiom
                 // runs.
-                let (parent, prev_kept, args) = {
+                let (parent, kept_value, args) = {
                     let tree = world.tree.try_borrow().map_err(|_| busy())?;
                     let parent = tree.parent(node);
-                    let kept = self.kept[fluent as usize].take();
-                    let prev_kept = kept.is_some_and(|k| tree.is_ancestor(k, parent));
+                    let kept_value = self.kept[fluent as usize]
+                        .take()
+                        .filter(|kept| tree.is_ancestor(kept.node, parent))
+                        .map(|kept| kept.value);
                     let args: SmallVec<[Term; 8]> = SmallVec::from_slice(tree.action(node).1);
-                    (parent, prev_kept, args)
+                    (parent, kept_value, args)
                 };
-                let prev: SmallVec<[Tuple; FEW]> = {
-                    let cursor = cell.try_borrow().map_err(|_| busy())?;
-                    // At most one slot per tuple besides the sentinel: one allocation at most
-                    // (none for a few tuples).
-                    let mut prev = SmallVec::with_capacity(cursor.slots.len() - 1);
-                    prev.extend(cursor.iter().map(|(_, t)| t.clone()));
-                    prev
+                let prev_kept = kept_value.is_some();
+                // The value at parent, in the cursor's order: the kept copy of it, or read
+                // off the cursor.
+                let read_off: SmallVec<[Tuple; FEW]>;
+                let prev: &[Tuple] = match &kept_value {
+                    Some(value) => value,
+                    None => {
+                        let cursor = cell.try_borrow().map_err(|_| busy())?;
+                        // At most one slot per tuple besides the sentinel: one allocation at
+                        // most (none for a few tuples).
+                        let mut tuples = SmallVec::with_capacity(cursor.slots.len() - 1);
+                        tuples.extend(cursor.iter().map(|(_, t)| t.clone()));
+                        read_off = tuples;
+                        &read_off
+                    }
                 };
                 // A value usually comes back as prev with a few tuples removed or appended,
                 // in prev's order: the prev tuples just after the last one matched are tried
@@ -453,8 +487,12 @@ impl FluentStore {
                     let (tuple, _) = cursor.index.get_key_value(terms)?;
                     identical(tuple, terms).then(|| tuple.clone())
                 };
-                let (new, kept) = host.effect(
-                    world, fluent, action, axiom, &args, &prev, prev_kept, parent, &reuse,
+                let EffectValue {
+                    tuples: mut new,
+                    kept,
+                    within_prev,
+                } = host.effect(
+                    world, fluent, action, axiom, &args, prev, prev_kept, parent, &reuse,
                 )?;
                 let returned = new.len();
                 if self.cursor_node(fluent)? != Some(parent) {
@@ -463,12 +501,13 @@ impl FluentStore {
                     self.seek(world, host, fluent, parent)?;
                 }
                 let mut cursor = cell.try_borrow_mut().map_err(|_| busy())?;
-                let edit = cursor.diff(new);
+                // prev was the cursor's value at parent, in its order.
+                let edit = cursor.diff(&mut new, within_prev);
                 cursor.redo(&edit);
                 cursor.node = Some(node);
                 // The host's copy is the value only if no duplicate was dropped from it.
                 let kept = kept && cursor.index.len() == returned;
-                self.kept[fluent as usize].set(kept.then_some(node));
+                self.kept[fluent as usize].set(kept.then_some(Kept { node, value: new }));
                 self.edits
                     .try_borrow_mut()
                     .map_err(|_| busy())?
@@ -501,9 +540,8 @@ impl FluentStore {
             cursor.node = Some(node);
         }
         for kept in &self.kept {
-            if kept.get().is_some_and(|node| node >= len) {
-                kept.set(None);
-            }
+            let value = kept.take();
+            kept.set(value.filter(|value| value.node < len));
         }
         edits.truncate(len);
         Ok(())
@@ -594,10 +632,67 @@ mod tests {
     fn an_equal_tuple_of_another_subtype_replaces_the_old_one() {
         let mut cursor = Cursor::new();
         cursor.append(Rc::from([Term::Num(2.0)]));
-        let edit = cursor.diff(vec![Rc::from([Term::Int(2)])]);
+        let edit = cursor.diff(&mut [Rc::from([Term::Int(2)])], false);
         cursor.redo(&edit);
         let values: Vec<Tuple> = cursor.iter().map(|(_, t)| t.clone()).collect();
         assert!(matches!(values[..], [ref t] if matches!(t[0], Term::Int(2))));
+    }
+
+    #[test]
+    fn a_kept_tuple_of_new_becomes_the_current_one() {
+        let mut cursor = Cursor::new();
+        let current = tuple(2);
+        cursor.append(current.clone());
+        let mut new = [tuple(2), tuple(3)];
+        let edit = cursor.diff(&mut new, false);
+        assert!(
+            Rc::ptr_eq(&new[0], &current),
+            "an identical copy is replaced by the tuple"
+        );
+        cursor.redo(&edit);
+        let now: Vec<Tuple> = cursor.iter().map(|(_, t)| t.clone()).collect();
+        assert!(now.iter().zip(&new).all(|(a, b)| Rc::ptr_eq(a, b)));
+    }
+
+    #[test]
+    fn a_value_within_prev_is_the_same_edit_whether_walked_or_not() {
+        // `within`: new is current tuples themselves, in order, some left out. The edit must
+        // be the one the full walk finds, wherever the left-out ones are.
+        for left_out in [
+            vec![],
+            vec![0],
+            vec![3],
+            vec![5],
+            vec![0, 1],
+            vec![1, 4],
+            vec![0, 1, 2, 3, 4, 5],
+        ] {
+            let mut cursor = Cursor::new();
+            for i in 1..=6 {
+                cursor.append(tuple(i));
+            }
+            let current: Vec<Tuple> = cursor.iter().map(|(_, t)| t.clone()).collect();
+            let new: Vec<Tuple> = (0..6)
+                .filter(|k| !left_out.contains(k))
+                .map(|k| current[k].clone())
+                .collect();
+            let walked = cursor.diff(&mut new.clone(), false);
+            let skipped = cursor.diff(&mut new.clone(), true);
+            let slots = |edit: &Edit| {
+                edit.removed
+                    .iter()
+                    .map(|(slot, _)| *slot)
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(slots(&walked), slots(&skipped), "left out {left_out:?}");
+            assert_eq!(slots(&skipped).len(), left_out.len());
+            assert!(walked.appended.is_empty() && skipped.appended.is_empty());
+            cursor.redo(&skipped);
+            let expected: Vec<i64> = (1..=6)
+                .filter(|i| !left_out.contains(&(*i as usize - 1)))
+                .collect();
+            assert_eq!(values(&cursor), expected);
+        }
     }
 
     #[test]
@@ -606,7 +701,10 @@ mod tests {
         for i in 1..=4 {
             cursor.append(tuple(i));
         }
-        let edit = cursor.diff(vec![tuple(2), tuple(4), tuple(2), tuple(1), tuple(1)]);
+        let edit = cursor.diff(
+            &mut [tuple(2), tuple(4), tuple(2), tuple(1), tuple(1)],
+            false,
+        );
         cursor.redo(&edit);
         assert_eq!(values(&cursor), vec![2, 4, 1]);
         assert!(cursor.index.contains_key(&[Term::Int(1)][..]));

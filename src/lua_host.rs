@@ -32,7 +32,7 @@ use crate::protected::string_at;
 use crate::raw_lua;
 use crate::situation::NodeId;
 use crate::term::{Interner, StrId, Term, Tuple};
-use crate::world::{Host, World};
+use crate::world::{EffectValue, Host, World};
 
 /// An mlua error as ours: running out of memory and Lua's stack limit say so; anything else
 /// is the host's failure.
@@ -675,7 +675,7 @@ impl Host for LuaHost {
         prev_kept: bool,
         node: NodeId,
         reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-    ) -> Result<(Vec<Tuple>, bool)> {
+    ) -> Result<EffectValue> {
         let lua = self.lua()?;
         let decl = &world.domain.fluents[fluent as usize];
         let arity = decl.arity;
@@ -724,7 +724,7 @@ impl Host for LuaHost {
                 origin()
             )
         };
-        let (tuples, still_ours) = read_table_value(
+        let read = read_table_value(
             &lua,
             &value,
             arity,
@@ -734,7 +734,7 @@ impl Host for LuaHost {
             ours.as_ref()
                 .map(|ours| raw_lua::Given { ours, tuples: prev }),
         )?;
-        let keep = match (still_ours, &value) {
+        let keep = match (read.ours, &value) {
             (Some(tuples), Value::Table(list)) if (fluent as usize) < MAX_KEPT => {
                 let ours = raw_lua::Ours {
                     list: list.to_pointer() as usize,
@@ -752,7 +752,11 @@ impl Host for LuaHost {
             }
             _ => false,
         };
-        Ok((tuples, keep))
+        Ok(EffectValue {
+            tuples: read.tuples,
+            kept: keep,
+            within_prev: read.within_prev,
+        })
     }
 
     fn forget_from(&self, world: &World, len: NodeId) {
@@ -795,12 +799,12 @@ pub fn read_value(
     interner: &RefCell<Interner>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
 ) -> Result<Vec<Tuple>> {
-    let (tuples, _) = read_table_value(lua, value, arity, where_, interner, reuse, None)?;
-    Ok(tuples)
+    Ok(read_table_value(lua, value, arity, where_, interner, reuse, None)?.tuples)
 }
 
 /// [`read_value`], naming the value only when it is wrong, and with `given` (the `prev` an
-/// effect axiom was given) also whether the value is still ours: its tuples' addresses.
+/// effect axiom was given) also whether the value is still ours (its tuples' addresses) and
+/// whether it is prev's own tuples ([`raw_lua::ReadValue`]).
 fn read_table_value(
     lua: &Lua,
     value: &Value,
@@ -809,11 +813,16 @@ fn read_table_value(
     interner: &RefCell<Interner>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
     given: Option<raw_lua::Given<'_>>,
-) -> Result<(Vec<Tuple>, Option<Vec<usize>>)> {
+) -> Result<raw_lua::ReadValue> {
+    let plain = |tuples| raw_lua::ReadValue {
+        tuples,
+        ours: None,
+        within_prev: false,
+    };
     if arity == 0 {
         return match value {
-            Value::Nil | Value::Boolean(false) => Ok((Vec::new(), None)),
-            Value::Boolean(true) => Ok((vec![Rc::from([])], None)),
+            Value::Nil | Value::Boolean(false) => Ok(plain(Vec::new())),
+            Value::Boolean(true) => Ok(plain(vec![Rc::from([])])),
             other => Err(Error::Value(format!(
                 "{}: value must be true, false or nil, got {}",
                 where_(),
@@ -822,7 +831,7 @@ fn read_table_value(
         };
     }
     let table = match value {
-        Value::Nil | Value::Boolean(false) => return Ok((Vec::new(), None)),
+        Value::Nil | Value::Boolean(false) => return Ok(plain(Vec::new())),
         Value::Table(table) => table,
         other => {
             return Err(value_error(
@@ -842,7 +851,7 @@ fn read_table_value(
         raw_lua::flatten(lua, table, arity, &mut interner, given, reuse).map_err(host_error)?
     };
     match read {
-        Ok(read) => Ok((read.tuples, read.ours)),
+        Ok(read) => Ok(read),
         Err(bad) => Err(value_error(
             &where_(),
             bad.code,

@@ -162,11 +162,13 @@ pub fn flatten(
     })
 }
 
-/// A value read by [`flatten`]: its tuples, and (when it passed the check) the addresses of
-/// the tuple tables of a value that is still ours.
+/// A value read by [`flatten`]: its tuples, (when it passed the check) the addresses of the
+/// tuple tables of a value that is still ours, and whether its tuples are, one for one, tuples
+/// of the `prev` it was given (`Rc::ptr_eq`), in prev's order with some left out.
 pub struct ReadValue {
     pub tuples: Vec<Tuple>,
     pub ours: Option<Vec<usize>>,
+    pub within_prev: bool,
 }
 
 /// The `prev` list an effect axiom was given, by address: the list and its tuple tables in
@@ -231,7 +233,7 @@ unsafe fn flatten_at(
     let mut terms = Terms::with_capacity(arity);
     // The elements that are still ours come first; the rest is read plainly, with the checks
     // that name what is wrong.
-    let (read, addresses) = match given {
+    let ours = match given {
         Some(given) if !has_metatable(state, table) => {
             let mut into = TupleSink {
                 tuples: &mut tuples,
@@ -241,8 +243,13 @@ unsafe fn flatten_at(
             };
             read_ours(state, table, arity, n, given, &mut into)
         }
-        _ => (0, None),
+        _ => OursRead {
+            read: 0,
+            addresses: None,
+            all_made_from: false,
+        },
     };
+    let read = ours.read;
     for i in read + 1..=n {
         let bad = |code, j, got| BadValue {
             code,
@@ -271,8 +278,17 @@ unsafe fn flatten_at(
     }
     Ok(ReadValue {
         tuples,
-        ours: addresses,
+        ours: ours.addresses,
+        within_prev: ours.all_made_from && read == n,
     })
+}
+
+/// What [`read_ours`] read: how many elements, their addresses when the value is still ours,
+/// and whether each gave the tuple its table was made from.
+struct OursRead {
+    read: usize,
+    addresses: Option<Vec<usize>>,
+    all_made_from: bool,
 }
 
 /// Where [`read_ours`] puts what it reads: the tuples, a buffer for one tuple's terms, and
@@ -315,9 +331,9 @@ unsafe fn index_key(state: *mut ffi::lua_State, index: c_int, max: usize) -> Opt
 /// order, with no metatable and no key besides their `arity` terms. Walking every key also
 /// proves that neither the list nor a tuple has another. Appends their tuples to
 /// `into.tuples` (the one it was made from, when a table still holds its terms); returns how
-/// many elements were read, and their addresses when that is all `n` and the list has no other
-/// key (the value is still ours). Stops before the first element that is not, which the caller
-/// reads plainly.
+/// many elements were read, their addresses when that is all `n` and the list has no other
+/// key (the value is still ours), and whether each gave the tuple it was made from. Stops
+/// before the first element that is not ours, which the caller reads plainly.
 ///
 /// # Safety
 /// As [`flatten_at`]: the list is at `table`, the top of the stack, with four free slots above.
@@ -329,13 +345,14 @@ unsafe fn read_ours(
     n: usize,
     given: Given<'_>,
     into: &mut TupleSink<'_, '_>,
-) -> (usize, Option<Vec<usize>>) {
+) -> OursRead {
     let base = ffi::lua_gettop(state);
     let (key, tuple) = (base + 1, base + 2);
     let mut addresses = Vec::with_capacity(n);
     let mut next = 0; // where the next tuple may be found in given.ours.tuples
     let mut read = 0;
     let mut walked_all = true;
+    let mut all_made_from = true;
     ffi::lua_pushnil(state);
     while ffi::lua_next(state, table) != 0 {
         let found = (index_key(state, key, n) == Some(read + 1)
@@ -355,26 +372,43 @@ unsafe fn read_ours(
             walked_all = false;
             break;
         };
-        if has_metatable(state, tuple) || !read_tuple(state, tuple, arity, into) {
+        if has_metatable(state, tuple) {
             walked_all = false;
             break;
         }
-        let made_from = given
-            .tuples
-            .get(at)
-            .filter(|made_from| identical(made_from, into.terms));
+        // Usually the table still holds the terms it was made with: compared in place, the
+        // tuple it was made from is taken with no terms read out. Otherwise it is read.
+        let made_from = given.tuples.get(at);
         let value = match made_from {
-            Some(made_from) => made_from.clone(),
-            None => tuple_of(into.terms, into.reuse),
+            Some(made_from) if tuple_is(state, tuple, made_from, into.interner) => {
+                made_from.clone()
+            }
+            _ => {
+                if !read_tuple(state, tuple, arity, into) {
+                    walked_all = false;
+                    break;
+                }
+                match made_from.filter(|made_from| identical(made_from, into.terms)) {
+                    Some(made_from) => made_from.clone(),
+                    None => {
+                        all_made_from = false;
+                        tuple_of(into.terms, into.reuse)
+                    }
+                }
+            }
         };
         into.tuples.push(value);
         next = at + 1;
         addresses.push(address);
         read += 1;
-        ffi::lua_settop(state, key); // keeps the key
+        ffi::lua_settop(state, -2); // the tuple is on top: keeps the key
     }
     ffi::lua_settop(state, base);
-    (read, (walked_all && read == n).then_some(addresses))
+    OursRead {
+        read,
+        addresses: (walked_all && read == n).then_some(addresses),
+        all_made_from,
+    }
 }
 
 /// Reads into `into.terms` the terms of the tuple at `tuple` and says whether its keys are
@@ -405,6 +439,48 @@ unsafe fn read_tuple(
         count += 1;
     }
     count == arity
+}
+
+/// Whether the tuple table at `tuple` has exactly the keys `1..=terms.len()` and holds
+/// `terms` ([`term_is`]: as [`term_at`] would read them, with nothing interned), walked with
+/// `lua_next`. Leaves the stack as it was.
+///
+/// # Safety
+/// As [`read_tuple`].
+unsafe fn tuple_is(
+    state: *mut ffi::lua_State,
+    tuple: c_int,
+    terms: &[Term],
+    interner: &Interner,
+) -> bool {
+    if let [term] = terms {
+        // The usual one term: a table with one key and raw length 1 has that key 1 (a border
+        // n >= 1 has t[n] non-nil, on every host), so the key needs no reading.
+        ffi::lua_pushnil(state);
+        if ffi::lua_next(state, tuple) == 0 {
+            return false;
+        }
+        let same = term_is(state, ffi::lua_type(state, -1), *term, interner);
+        ffi::lua_settop(state, -2); // keeps the key
+        if !same || ffi::lua_next(state, tuple) != 0 {
+            ffi::lua_settop(state, tuple);
+            return false;
+        }
+        return ffi::lua_rawlen(state, tuple) == 1;
+    }
+    let mut count = 0;
+    ffi::lua_pushnil(state);
+    while ffi::lua_next(state, tuple) != 0 {
+        let same = index_key(state, -2, terms.len())
+            .is_some_and(|j| term_is(state, ffi::lua_type(state, -1), terms[j - 1], interner));
+        ffi::lua_settop(state, -2); // keeps the key
+        if !same {
+            ffi::lua_settop(state, tuple);
+            return false;
+        }
+        count += 1;
+    }
+    count == terms.len()
 }
 
 /// Pushes a term as the Lua value it was given as (rule 14): mlua's own pushes for each kind.
@@ -580,14 +656,13 @@ pub unsafe extern "C-unwind" fn retract_simple(state: *mut ffi::lua_State) -> c_
                 ffi::lua_pushinteger(state, i as ffi::lua_Integer);
                 return 1;
             }
-            // A table is never raw-equal to `x`, which is not one.
+            // A table is never raw-equal to `x`, which is not one. Its first element is
+            // compared first: most differ, and then its length is not needed.
             ffi::LUA_TTABLE => {
-                ffi::lua_rawlen(state, element) == 1 && {
-                    let kind = ffi::lua_rawgeti(state, element, 1);
-                    let same = x.equals(state, element + 1, kind);
-                    ffi::lua_settop(state, element);
-                    same
-                }
+                let kind = ffi::lua_rawgeti(state, element, 1);
+                let same = x.equals(state, element + 1, kind);
+                ffi::lua_settop(state, -2); // the term
+                same && ffi::lua_rawlen(state, element) == 1
             }
             kind => x.equals(state, element, kind),
         };

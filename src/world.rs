@@ -32,8 +32,8 @@ pub trait Host {
     /// `reuse` finds an existing tuple equal to given terms, so equal tuples are shared.
     /// `prev_kept`: the copy of this fluent's value that the host said it kept, on its last
     /// effect call for the fluent, is `prev` (nothing changed the fluent in between), so the
-    /// host may hand that copy over instead of making one. Returns the value and whether the
-    /// host keeps a copy of it.
+    /// host may hand that copy over instead of making one. Returns the value, whether the
+    /// host keeps a copy of it, and whether it is `prev`'s own tuples ([`EffectValue`]).
     #[allow(clippy::too_many_arguments)]
     fn effect(
         &self,
@@ -46,10 +46,20 @@ pub trait Host {
         prev_kept: bool,
         node: NodeId,
         reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-    ) -> Result<(Vec<Tuple>, bool)>;
+    ) -> Result<EffectValue>;
     /// The tree is about to drop every node from id `len` on: what the host holds for such
     /// a node (a situation table) must stand for one that stays. Runs no Lua code.
     fn forget_from(&self, world: &World, len: NodeId);
+}
+
+/// What an effect axiom gave ([`Host::effect`]).
+pub struct EffectValue {
+    /// The value, checked for shape (duplicates may remain).
+    pub tuples: Vec<Tuple>,
+    /// The host keeps a copy of it, to hand over as the next `prev` of the fluent.
+    pub kept: bool,
+    /// Every tuple is one of `prev`'s own (`Rc::ptr_eq`), in prev's order, some left out.
+    pub within_prev: bool,
 }
 
 pub struct World {

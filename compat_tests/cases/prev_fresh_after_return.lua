@@ -11,6 +11,11 @@
 --    axiom that changes its prev's tuples in place, `bump`, must never reach: SPEC §9, no
 --    input is modified), a tuple twice (`dup`) or two tuples made equal (`equalize`), whose
 --    duplicate the value drops (SPEC §4), and a tuple replaced by a new one (`renew`).
+--  * A tuple table changed in place must be read again, term by term, as it now is (rule 14:
+--    terms come back as given): `floaty` makes every number a float of the same value (on
+--    Lua 5.3+ `1.0` is not `1`; the situation's value holds the floats), `rename` gives the
+--    string fluent w's first tuple another string, so w("ab") no longer holds. `rekey` moves
+--    a tuple's one term to another key: that tuple has raw length 0, not arity 1 (rule 21).
 --  * `check(n)` raises unless its prev is such a fresh list of n tuples, and SHARED is still
 --    {7}; it returns prev unchanged, so the program's tests see the value it was given.
 --  * The chains of `drop` (Retract, the elevator's turnoff) include backtracking: after
@@ -18,9 +23,9 @@
 --    `drop(2)` in the second runs from S0 again, so its prev is {1}, {2}, {3}.
 require "golog"
 
-D_fluents = Set{"q"}
+D_fluents = Set{"q", "w"}
 D_act = Set{"tag", "meta", "tuple_meta", "tuple_key", "share", "bump", "dup", "equalize",
-  "renew", "drop", "check"}
+  "renew", "drop", "check", "floaty", "rename", "rekey"}
 D_proc = Set{}
 
 SHARED = {7}
@@ -60,6 +65,17 @@ function q.dup(prev) prev[#prev + 1] = prev[1]; return prev end
 function q.equalize(prev) prev[2][1] = prev[1][1]; return prev end
 function q.renew(prev) prev[1] = {prev[1][1]}; return prev end
 function q.drop(n, prev) return Retract({n}, prev) end
+function q.rekey(prev)
+  prev[2].x, prev[2][1] = prev[2][1], nil
+  return prev
+end
+function q.floaty(prev)
+  for i = 1, #prev do prev[i][1] = prev[i][1] + 0.0 end
+  return prev
+end
+
+w = {name = "w", arity = 1, initially = {{"ab"}, {"cd"}}}
+function w.rename(prev) prev[1][1] = "zz"; return prev end
 function q.check(n, prev)
   fresh(prev)
   if #prev ~= n then error("golog-test: prev has " .. #prev .. " tuples, not " .. n) end
@@ -98,6 +114,14 @@ return {
   {"do", program = {{"#", {{"drop", {1}}, {"?", {"q", {5}}}}, {{"drop", {2}}, {"check", {2}}}},
       holds_all({"q", {1}}, {"q", {3}}, {"not", {"q", {2}}})},
     trace = "drop(2) check(2)", failure = false},
+  {"lua", run = function(golog)
+      local s = golog.Do({{"floaty"}, {"check", {3}}, force})
+      return golog.has_fval({"q", {nil}}, s)
+    end, value = {{1.0}, {2.0}, {3.0}}},
+  {"do", program = {{"rekey"}, force}, error = {"q.rekey()", "[2]: tuple has 0 elements, arity is 1"}},
+  {"do", program = {{"rename"}, {"rename"},
+      holds_all({"w", {"zz"}}, {"w", {"cd"}}, {"not", {"w", {"ab"}}}, {"q", {1}})},
+    trace = "rename rename", failure = false},
   {"solutions", program = {{"drop", {2}}, {"#", {{"drop", {1}}, {"check", {1}}}, {{"drop", {3}}, {"check", {1}}}},
       {"check", {1}}, force},
     count = 2, traces = {"drop(2) drop(1) check(1) check(1)", "drop(2) drop(3) check(1) check(1)"}},
