@@ -340,6 +340,10 @@ pub struct FluentStore {
     /// ancestor of (or is) a node, no edit of the fluent lies between: the value is the same,
     /// and it is the next `prev` (the cursor's own tuples, in its order).
     kept: Vec<Cell<Option<Kept>>>,
+    /// An emptied vector of tuples, for the next effect's value to be read into (its capacity
+    /// used again: a chain of effects on a large value would otherwise make and free vectors of
+    /// its size, each living until the next call, and fragment the heap).
+    spare: Cell<Vec<Tuple>>,
 }
 
 /// A value the host kept a copy of: the node of its edit and its tuples, the cursor's own.
@@ -360,6 +364,7 @@ impl FluentStore {
                 .collect(),
             edits: RefCell::new(Edits::default()),
             kept: (0..n_fluents).map(|_| Cell::new(None)).collect(),
+            spare: Cell::new(Vec::new()),
         }
     }
 
@@ -492,7 +497,16 @@ impl FluentStore {
                     kept,
                     within_prev,
                 } = host.effect(
-                    world, fluent, action, axiom, &args, prev, prev_kept, parent, &reuse,
+                    world,
+                    fluent,
+                    action,
+                    axiom,
+                    &args,
+                    prev,
+                    prev_kept,
+                    parent,
+                    &reuse,
+                    self.spare.take(),
                 )?;
                 let returned = new.len();
                 if self.cursor_node(fluent)? != Some(parent) {
@@ -507,7 +521,18 @@ impl FluentStore {
                 cursor.node = Some(node);
                 // The host's copy is the value only if no duplicate was dropped from it.
                 let kept = kept && cursor.index.len() == returned;
-                self.kept[fluent as usize].set(kept.then_some(Kept { node, value: new }));
+                // The vector that is done with goes back as the spare: the old kept value,
+                // or the new one when it is not kept.
+                // This edit replaces whatever was kept, also by the axiom's own queries.
+                let mut done = if kept {
+                    self.kept[fluent as usize].set(Some(Kept { node, value: new }));
+                    kept_value.unwrap_or_default()
+                } else {
+                    self.kept[fluent as usize].set(None);
+                    new
+                };
+                done.clear();
+                self.spare.set(done);
                 self.edits
                     .try_borrow_mut()
                     .map_err(|_| busy())?

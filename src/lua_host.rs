@@ -160,6 +160,9 @@ pub struct LuaHost {
     /// between (`Host::effect`'s `prev_kept`), so a long chain of effects on a large value
     /// (elevator(F)'s turnoffs) does not build each `prev` anew.
     kept: RefCell<Vec<Option<KeptValue>>>,
+    /// The addresses of the last `prev` read back, emptied, for the next value's
+    /// (`raw_lua::Room`).
+    spare_addresses: Cell<Vec<usize>>,
 }
 
 /// A fluent value the host holds as the Lua list an effect axiom returned.
@@ -267,6 +270,7 @@ impl LuaHost {
             strings: RefCell::new(Vec::new()),
             base,
             kept: RefCell::new(Vec::new()),
+            spare_addresses: Cell::new(Vec::new()),
         })
     }
 
@@ -675,6 +679,7 @@ impl Host for LuaHost {
         prev_kept: bool,
         node: NodeId,
         reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+        into: Vec<Tuple>,
     ) -> Result<EffectValue> {
         let lua = self.lua()?;
         let decl = &world.domain.fluents[fluent as usize];
@@ -731,9 +736,19 @@ impl Host for LuaHost {
             &where_,
             &world.interner,
             reuse,
-            ours.as_ref()
-                .map(|ours| raw_lua::Given { ours, tuples: prev }),
+            ours.as_ref().map(|ours| {
+                let room = raw_lua::Room {
+                    tuples: into,
+                    addresses: self.spare_addresses.take(),
+                };
+                (raw_lua::Given { ours, tuples: prev }, room)
+            }),
         )?;
+        if let Some(given) = ours {
+            let mut addresses = given.tuples;
+            addresses.clear();
+            self.spare_addresses.set(addresses);
+        }
         let keep = match (read.ours, &value) {
             (Some(tuples), Value::Table(list)) if (fluent as usize) < MAX_KEPT => {
                 let ours = raw_lua::Ours {
@@ -803,8 +818,8 @@ pub fn read_value(
 }
 
 /// [`read_value`], naming the value only when it is wrong, and with `given` (the `prev` an
-/// effect axiom was given) also whether the value is still ours (its tuples' addresses) and
-/// whether it is prev's own tuples ([`raw_lua::ReadValue`]).
+/// effect axiom was given, and room to read the value into) also whether the value is still
+/// ours (its tuples' addresses) and whether it is prev's own tuples ([`raw_lua::ReadValue`]).
 fn read_table_value(
     lua: &Lua,
     value: &Value,
@@ -812,8 +827,12 @@ fn read_table_value(
     where_: &dyn Fn() -> String,
     interner: &RefCell<Interner>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
-    given: Option<raw_lua::Given<'_>>,
+    given: Option<(raw_lua::Given<'_>, raw_lua::Room)>,
 ) -> Result<raw_lua::ReadValue> {
+    let (given, room) = match given {
+        Some((given, room)) => (Some(given), room),
+        None => (None, raw_lua::Room::default()),
+    };
     let plain = |tuples| raw_lua::ReadValue {
         tuples,
         ours: None,
@@ -848,7 +867,8 @@ fn read_table_value(
         let mut interner = interner
             .try_borrow_mut()
             .map_err(|_| Error::Host("interner busy".into()))?;
-        raw_lua::flatten(lua, table, arity, &mut interner, given, reuse).map_err(host_error)?
+        raw_lua::flatten(lua, table, arity, &mut interner, given, reuse, room)
+            .map_err(host_error)?
     };
     match read {
         Ok(read) => Ok(read),

@@ -141,6 +141,7 @@ pub fn flatten(
     interner: &mut Interner,
     given: Option<Given<'_>>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+    room: Room,
 ) -> mlua::Result<Result<ReadValue, BadValue>> {
     lua.exec_raw_lua(|raw| {
         let state = raw.state();
@@ -155,11 +156,22 @@ pub fn flatten(
             }
             raw.push(value)?;
             let given = given.filter(|g| g.ours.list == value.to_pointer() as usize);
-            let result = flatten_at(state, top + 1, arity, interner, given, reuse);
+            let result = flatten_at(state, top + 1, arity, interner, given, reuse, room);
             ffi::lua_settop(state, top);
             Ok(result)
         }
     })
+}
+
+/// Room to read a value into ([`flatten`]): vectors whose contents go and whose capacity is
+/// used again, for its tuples and (when it is still ours) its tuple tables' addresses. A long
+/// chain of effects on a large value (elevator(F)'s turnoffs) then does not make and free
+/// vectors of its size at every call, which fragments the heap: each stays until the next
+/// call, while smaller blocks are made around it.
+#[derive(Default)]
+pub struct Room {
+    pub tuples: Vec<Tuple>,
+    pub addresses: Vec<usize>,
 }
 
 /// A value read by [`flatten`]: its tuples, (when it passed the check) the addresses of the
@@ -227,9 +239,15 @@ unsafe fn flatten_at(
     interner: &mut Interner,
     given: Option<Given<'_>>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+    room: Room,
 ) -> Result<ReadValue, BadValue> {
     let n = ffi::lua_rawlen(state, table);
-    let mut tuples = Vec::with_capacity(n);
+    let Room {
+        mut tuples,
+        addresses,
+    } = room;
+    tuples.clear();
+    tuples.reserve(n);
     let mut terms = Terms::with_capacity(arity);
     // The elements that are still ours come first; the rest is read plainly, with the checks
     // that name what is wrong.
@@ -241,7 +259,7 @@ unsafe fn flatten_at(
                 interner,
                 reuse,
             };
-            read_ours(state, table, arity, n, given, &mut into)
+            read_ours(state, table, arity, n, given, &mut into, addresses)
         }
         _ => OursRead {
             read: 0,
@@ -345,10 +363,12 @@ unsafe fn read_ours(
     n: usize,
     given: Given<'_>,
     into: &mut TupleSink<'_, '_>,
+    mut addresses: Vec<usize>,
 ) -> OursRead {
     let base = ffi::lua_gettop(state);
     let (key, tuple) = (base + 1, base + 2);
-    let mut addresses = Vec::with_capacity(n);
+    addresses.clear();
+    addresses.reserve(n);
     let mut next = 0; // where the next tuple may be found in given.ours.tuples
     let mut read = 0;
     let mut walked_all = true;

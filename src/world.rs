@@ -32,7 +32,8 @@ pub trait Host {
     /// `reuse` finds an existing tuple equal to given terms, so equal tuples are shared.
     /// `prev_kept`: the copy of this fluent's value that the host said it kept, on its last
     /// effect call for the fluent, is `prev` (nothing changed the fluent in between), so the
-    /// host may hand that copy over instead of making one. Returns the value, whether the
+    /// host may hand that copy over instead of making one. `into`: an empty vector to read the
+    /// value into (its capacity is used again). Returns the value, whether the
     /// host keeps a copy of it, and whether it is `prev`'s own tuples ([`EffectValue`]).
     #[allow(clippy::too_many_arguments)]
     fn effect(
@@ -46,6 +47,7 @@ pub trait Host {
         prev_kept: bool,
         node: NodeId,
         reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
+        into: Vec<Tuple>,
     ) -> Result<EffectValue>;
     /// The tree is about to drop every node from id `len` on: what the host holds for such
     /// a node (a situation table) must stand for one that stays. Runs no Lua code.
