@@ -521,9 +521,9 @@ impl FluentStore {
                 cursor.node = Some(node);
                 // The host's copy is the value only if no duplicate was dropped from it.
                 let kept = kept && cursor.index.len() == returned;
-                // The vector that is done with goes back as the spare: the old kept value,
-                // or the new one when it is not kept.
-                // This edit replaces whatever was kept, also by the axiom's own queries.
+                // This edit replaces whatever was kept, also by the axiom's own queries. The
+                // vector that is done with goes back as the spare: the old kept value, or the
+                // new one when it is not kept.
                 let mut done = if kept {
                     self.kept[fluent as usize].set(Some(Kept { node, value: new }));
                     kept_value.unwrap_or_default()

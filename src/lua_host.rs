@@ -744,6 +744,7 @@ impl Host for LuaHost {
                 (raw_lua::Given { ours, tuples: prev }, room)
             }),
         )?;
+        // The addresses of the prev just read back are done with: their vector is the spare.
         if let Some(given) = ours {
             let mut addresses = given.tuples;
             addresses.clear();

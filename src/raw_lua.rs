@@ -35,7 +35,7 @@ use mlua::{ffi, Lua, Table, Value};
 
 use crate::domain::{Domain, Named};
 use crate::protected::protected;
-use crate::term::{identical, AtomArgs, Interner, StrId, Term, Tuple};
+use crate::term::{AtomArgs, Interner, StrId, Term, Tuple};
 
 /// What is wrong with a value: `code` as the Lua `flatten` helper gave it (`"tuple"`: the
 /// i-th element is not a table, `"length"`: it has `j` elements, `"term"`: its j-th element
@@ -403,18 +403,15 @@ unsafe fn read_ours(
             Some(made_from) if tuple_is(state, tuple, made_from, into.interner) => {
                 made_from.clone()
             }
+            // It no longer holds them (tuple_is reads a term as read_tuple does, so the
+            // terms read are not those), or there is no tuple it was made from.
             _ => {
                 if !read_tuple(state, tuple, arity, into) {
                     walked_all = false;
                     break;
                 }
-                match made_from.filter(|made_from| identical(made_from, into.terms)) {
-                    Some(made_from) => made_from.clone(),
-                    None => {
-                        all_made_from = false;
-                        tuple_of(into.terms, into.reuse)
-                    }
-                }
+                all_made_from = false;
+                tuple_of(into.terms, into.reuse)
             }
         };
         into.tuples.push(value);
@@ -444,18 +441,39 @@ unsafe fn read_tuple(
 ) -> bool {
     into.terms.clear();
     into.terms.resize(arity, Term::Bool(false));
+    walk_tuple(state, tuple, arity, |j| {
+        match term_at(state, -1, ffi::lua_type(state, -1), into.interner) {
+            Some(term) => {
+                into.terms[j - 1] = term;
+                true
+            }
+            None => false,
+        }
+    })
+}
+
+/// Walks the tuple table at `tuple` with `lua_next` and says whether its keys are exactly
+/// `1..=arity` and `visit(j)` accepts each value, visited with the value of key `j` on top of
+/// the stack (in the table's order, not by key). Stops at the first key or value that is not;
+/// leaves the stack as it was.
+///
+/// # Safety
+/// As [`read_tuple`]; `visit` only reads the value on top of the stack.
+unsafe fn walk_tuple(
+    state: *mut ffi::lua_State,
+    tuple: c_int,
+    arity: usize,
+    mut visit: impl FnMut(usize) -> bool,
+) -> bool {
     let mut count = 0;
     ffi::lua_pushnil(state);
     while ffi::lua_next(state, tuple) != 0 {
-        let term = index_key(state, -2, arity).and_then(|j| {
-            term_at(state, -1, ffi::lua_type(state, -1), into.interner).map(|t| (j, t))
-        });
+        let accepted = index_key(state, -2, arity).is_some_and(&mut visit);
         ffi::lua_settop(state, -2); // keeps the key
-        let Some((j, term)) = term else {
+        if !accepted {
             ffi::lua_settop(state, tuple);
             return false;
-        };
-        into.terms[j - 1] = term;
+        }
         count += 1;
     }
     count == arity
@@ -488,19 +506,9 @@ unsafe fn tuple_is(
         }
         return ffi::lua_rawlen(state, tuple) == 1;
     }
-    let mut count = 0;
-    ffi::lua_pushnil(state);
-    while ffi::lua_next(state, tuple) != 0 {
-        let same = index_key(state, -2, terms.len())
-            .is_some_and(|j| term_is(state, ffi::lua_type(state, -1), terms[j - 1], interner));
-        ffi::lua_settop(state, -2); // keeps the key
-        if !same {
-            ffi::lua_settop(state, tuple);
-            return false;
-        }
-        count += 1;
-    }
-    count == terms.len()
+    walk_tuple(state, tuple, terms.len(), |j| {
+        term_is(state, ffi::lua_type(state, -1), terms[j - 1], interner)
+    })
 }
 
 /// Pushes a term as the Lua value it was given as (rule 14): mlua's own pushes for each kind.
