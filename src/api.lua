@@ -106,8 +106,10 @@ function M.Retract(v, list)
     for i = 1, n do
       local item = list[i]
       local same = item == x
+      -- A table's first element is compared first: most differ, and then its length is
+      -- not needed.
       if not same and type(item) == "table" then
-        same = rawlen(item) == 1 and rawget(item, 1) == x
+        same = rawget(item, 1) == x and rawlen(item) == 1
       end
       if not same then
         kept = kept + 1
@@ -123,7 +125,7 @@ function M.Retract(v, list)
     if not simple then
       same = equal(item, v)
     elseif type(item) == "table" then
-      same = rawlen(item) == 1 and rawget(item, 1) == x
+      same = rawget(item, 1) == x and rawlen(item) == 1
     else
       same = item == x
     end
@@ -198,6 +200,72 @@ function helpers.unchanged(reads, env)
     end
   end
   return true
+end
+-- The read of an effect axiom's value on LuaJIT (lua_host.rs, `FAST_READ`), whose JIT
+-- compiles these loops but not the C API's calls: `snapshot` copies, before the axiom runs,
+-- the n tuple tables of its prev list and their a terms into one list (each table followed by
+-- its terms), the list m when given (an earlier copy: what lies beyond is not read);
+-- `ours_prefix`, after it returned v (prev's own list, raw length len, no
+-- metatable), walks v with next as raw_lua.rs's `read_ours` does and takes its leading
+-- elements that are still, unchanged, tuple tables of prev: the key read + 1, a table of the
+-- snapshot after the last one taken, no metatable, its keys exactly 1..a holding the terms
+-- copied (raw equality, the same subtype and sign of zero). It returns how many it took, the
+-- snapshot position after the last one taken, whether that was the end of v, and the
+-- positions passed over (nil when none); raw_lua.rs goes on from there with the C API.
+local ok_new, new_table = pcall(require, "table.new")
+if not ok_new or type(new_table) ~= "function" then new_table = nil end
+function helpers.snapshot(list, n, a, m)
+  local stride = a + 1
+  m = m or (new_table and new_table(n * stride, 0)) or {}
+  if a == 1 then
+    for p = 1, n do
+      local t = rawget(list, p)
+      m[2 * p - 1], m[2 * p] = t, rawget(t, 1)
+    end
+  else
+    for p = 1, n do
+      local t = rawget(list, p)
+      local at = (p - 1) * stride + 1
+      m[at] = t
+      for j = 1, a do m[at + j] = rawget(t, j) end
+    end
+  end
+  return m
+end
+function helpers.ours_prefix(v, m, n, a, len)
+  local stride = a + 1
+  local read, p, passed, held = 0, 1, nil, 0
+  local k, t = next(v)
+  while k ~= nil do
+    if k ~= read + 1 or read >= len or type(t) ~= "table" then break end
+    local q, at = p, (p - 1) * stride + 1
+    while q <= n and not rawequal(m[at], t) do q, at = q + 1, at + stride end
+    if q > n or getmetatable(t) ~= nil then break end
+    if a == 1 then
+      local key, x = next(t)
+      if key ~= 1 or next(t, 1) ~= nil then break end
+      local e = m[at + 1]
+      if not (rawequal(x, e) and same_number(x, e)) then break end
+    else
+      local count, key, x = 0, next(t)
+      while key ~= nil do
+        if type(key) ~= "number" or key < 1 or key > a or key % 1 ~= 0 then break end
+        local e = m[at + key]
+        if not (rawequal(x, e) and same_number(x, e)) then break end
+        count = count + 1
+        key, x = next(t, key)
+      end
+      if key ~= nil or count ~= a then break end
+    end
+    for r = p, q - 1 do
+      held = held + 1
+      if held == 1 then passed = {} end
+      passed[held] = r
+    end
+    p, read = q + 1, read + 1
+    k, t = next(v, k)
+  end
+  return read, p, k == nil, passed
 end
 -- How many arguments each of the axioms 1..n can see: its declared parameters, or -1 for
 -- a vararg or C function (or when the debug library cannot tell).

@@ -80,6 +80,8 @@ const SIT_ROOM: usize = 16;
 pub struct Helpers {
     pub message_of: Function,
     pub unchanged: Function,
+    pub snapshot: Function,
+    pub ours_prefix: Function,
 }
 
 impl Shared {
@@ -95,6 +97,8 @@ impl Shared {
         let helpers = Rc::new(Helpers {
             message_of: get("message_of")?,
             unchanged: get("unchanged")?,
+            snapshot: get("snapshot")?,
+            ours_prefix: get("ours_prefix")?,
         });
         Ok(self.helpers.get_or_init(|| helpers).clone())
     }
@@ -169,6 +173,8 @@ pub struct LuaHost {
 struct KeptValue {
     list: Table,
     ours: raw_lua::Ours,
+    /// The snapshot its read was checked with ([`FAST_READ`]): the next one is made in it.
+    snapshot: Option<Table>,
 }
 
 /// What an axiom call is to give back: whether its result is truthy (`Poss`), or the result.
@@ -703,16 +709,35 @@ impl Host for LuaHost {
         // for prev and no situation table moved.
         let sees_prev = world.domain.sees(axiom, args.len() + 1);
         let sees_s = world.domain.sees(axiom, args.len() + 2);
-        let (prev_value, ours) = if arity == 0 {
-            (Value::Boolean(!prev.is_empty()), None)
+        let (prev_value, ours, old_snapshot) = if arity == 0 {
+            (Value::Boolean(!prev.is_empty()), None, None)
         } else if !sees_prev {
-            (Value::Nil, None)
-        } else if let Some(KeptValue { list, ours }) = kept {
-            (Value::Table(list), Some(ours))
+            (Value::Nil, None, None)
+        } else if let Some(KeptValue {
+            list,
+            ours,
+            snapshot,
+        }) = kept
+        {
+            (Value::Table(list), Some(ours), snapshot)
         } else {
             let (list, ours) =
                 raw_lua::new_list(&lua, prev, &world.interner.borrow()).map_err(host_error)?;
-            (Value::Table(list), Some(ours))
+            (Value::Table(list), Some(ours), None)
+        };
+        // On LuaJIT a large prev is copied first (into the table that held the last copy of
+        // a kept value), for the fast read of what comes back.
+        let helpers;
+        let snapshot = match (&prev_value, &ours) {
+            (Value::Table(list), Some(_)) if FAST_READ && prev.len() >= FAST_READ_MIN => {
+                helpers = self.shared.helpers(&lua)?;
+                helpers
+                    .snapshot
+                    .call::<Table>((list, prev.len(), arity, old_snapshot))
+                    .ok()
+                    .map(|snapshot| (&helpers.ours_prefix, snapshot))
+            }
+            _ => None,
         };
         let call = Call {
             axiom,
@@ -741,7 +766,21 @@ impl Host for LuaHost {
                     tuples: into,
                     addresses: self.spare_addresses.take(),
                 };
-                (raw_lua::Given { ours, tuples: prev }, room)
+                let fast = snapshot
+                    .as_ref()
+                    .map(|(ours_prefix, snapshot)| raw_lua::Fast {
+                        ours_prefix,
+                        snapshot,
+                        len: prev.len(),
+                    });
+                (
+                    raw_lua::Given {
+                        ours,
+                        tuples: prev,
+                        fast,
+                    },
+                    room,
+                )
             }),
         )?;
         // The addresses of the prev just read back are done with: their vector is the spare.
@@ -763,6 +802,7 @@ impl Host for LuaHost {
                 kept[fluent as usize] = Some(KeptValue {
                     list: list.clone(),
                     ours,
+                    snapshot: snapshot.map(|(_, snapshot)| snapshot),
                 });
                 true
             }
@@ -784,6 +824,15 @@ impl Host for LuaHost {
         }
     }
 }
+
+/// Whether an effect axiom's value is read, where it is still its large `prev`, by the Lua
+/// loop of `api.lua` (`raw_lua::Fast`): on LuaJIT, whose JIT compiles that loop but not the C
+/// API's calls, each of which `raw_lua::read_ours` makes about fifteen per tuple.
+const FAST_READ: bool = cfg!(feature = "luajit");
+
+/// The fewest tuples of a `prev` that [`FAST_READ`] copies: below, the two Lua calls cost
+/// more than the C API's reading.
+const FAST_READ_MIN: usize = 16;
 
 /// How many fluents' values one host keeps as Lua lists (`LuaHost::kept`), within the
 /// references Lua 5.1 and LuaJIT allow (with [`MAX_CACHED`] strings).

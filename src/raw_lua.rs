@@ -17,7 +17,9 @@
 //! so they allocate nothing in Lua, call no metamethod and raise no Lua error: no `longjmp`
 //! can cross the Rust frames, and SPEC §15 rule 1 (values are read raw) holds by
 //! construction. The loops that allocate (`build_list`, `move_situation`) run in protected
-//! mode, in closures that own nothing a `longjmp` could skip the destructor of.
+//! mode, in closures that own nothing a `longjmp` could skip the destructor of. On LuaJIT
+//! the leading elements of a large returned `prev` are taken by a Lua loop of `api.lua`
+//! instead (`fast_prefix`, under `lua_pcall`), which makes the same raw reads in Lua.
 //!
 //! Why `unsafe` here (and in `protected.rs` and `LuaHost::call`), measured (valgrind's
 //! instruction counts, stock Lua 5.4, `benches/profile.sh elevator 400 first`,
@@ -151,12 +153,26 @@ pub fn flatten(
         // `flatten_at` cannot raise (see there), so no Lua error unwinds through here.
         unsafe {
             let top = ffi::lua_gettop(state);
-            if ffi::lua_checkstack(state, 6) == 0 {
+            if ffi::lua_checkstack(state, 14) == 0 {
                 return Err(mlua::Error::StackError);
             }
-            raw.push(value)?;
             let given = given.filter(|g| g.ours.list == value.to_pointer() as usize);
-            let result = flatten_at(state, top + 1, arity, interner, given, reuse, room);
+            // The fast loop and its snapshot go below the value, at top + 1 and top + 2.
+            let fast = match given.and_then(|g| g.fast) {
+                Some(fast) => {
+                    raw.push(fast.ours_prefix)?;
+                    raw.push(fast.snapshot)?;
+                    Some(FastAt {
+                        function: top + 1,
+                        len: fast.len,
+                    })
+                }
+                None => None,
+            };
+            raw.push(value)?;
+            let table = ffi::lua_gettop(state);
+            let given = given.map(|given| (given, fast));
+            let result = flatten_at(state, table, arity, interner, given, reuse, room);
             ffi::lua_settop(state, top);
             Ok(result)
         }
@@ -201,6 +217,21 @@ pub struct Ours {
 pub struct Given<'a> {
     pub ours: &'a Ours,
     pub tuples: &'a [Tuple],
+    /// On LuaJIT, for a large `prev`: the Lua loop that takes the leading elements still
+    /// ours, and the snapshot of prev it compares with ([`Fast`]).
+    pub fast: Option<Fast<'a>>,
+}
+
+/// The Lua loop of `api.lua` (`ours_prefix`) that walks a returned value as [`read_ours`]
+/// does, for the leading elements that are, unchanged, tuple tables of `prev`, and the
+/// `snapshot` it compares with: prev's tables in order, each followed by its terms, taken
+/// before the axiom ran. Its `len` tables are those of `Given::ours.tuples`, in that order
+/// (`new_list` made them so, or the read that kept the list found them so).
+#[derive(Clone, Copy)]
+pub struct Fast<'a> {
+    pub ours_prefix: &'a mlua::Function,
+    pub snapshot: &'a Table,
+    pub len: usize,
 }
 
 /// Whether the table at `index` has a metatable (raw; nothing is left on the stack).
@@ -227,8 +258,10 @@ fn tuple_of(terms: &[Term], reuse: &dyn Fn(&[Term]) -> Option<Tuple>) -> Tuple {
 ///
 /// # Safety
 /// `state` is a valid Lua state with a table at `table`, the top of its stack, and four free
-/// stack slots. Only raw reads, type queries, `lua_getmetatable`, `lua_topointer` and
-/// `lua_next` (through [`read_ours`]) are made, and `lua_tolstring` only on strings, none of
+/// stack slots (with a fast loop for `given`, ten, and the loop and its snapshot where
+/// [`FastAt`] says). Only raw reads, type queries, `lua_getmetatable`, `lua_topointer` and
+/// `lua_next` (through [`read_ours`]) are made, and the fast loop under `lua_pcall` (through
+/// [`fast_prefix`]), and `lua_tolstring` only on strings, none of
 /// which can raise an error; the pointer `lua_tolstring` gives is used while its string is on
 /// the stack. Indices stay within the lengths `lua_rawlen` gave, which fit `lua_Integer` (and
 /// `c_int` on Lua 5.1, whose tables cannot be longer). `reuse` makes no Lua call.
@@ -237,7 +270,7 @@ unsafe fn flatten_at(
     table: c_int,
     arity: usize,
     interner: &mut Interner,
-    given: Option<Given<'_>>,
+    given: Option<(Given<'_>, Option<FastAt>)>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
     room: Room,
 ) -> Result<ReadValue, BadValue> {
@@ -252,14 +285,16 @@ unsafe fn flatten_at(
     // The elements that are still ours come first; the rest is read plainly, with the checks
     // that name what is wrong.
     let ours = match given {
-        Some(given) if !has_metatable(state, table) => {
+        Some((given, fast)) if !has_metatable(state, table) => {
+            let start = fast.and_then(|fast| fast_prefix(state, table, fast, arity, n, given));
             let mut into = TupleSink {
                 tuples: &mut tuples,
                 terms: &mut terms,
+                arity,
                 interner,
                 reuse,
             };
-            read_ours(state, table, arity, n, given, &mut into, addresses)
+            read_ours(state, table, n, given, start, &mut into, addresses)
         }
         _ => OursRead {
             read: 0,
@@ -301,6 +336,102 @@ unsafe fn flatten_at(
     })
 }
 
+/// Where [`flatten`] put the fast loop of [`Fast`] (its snapshot just above it), and the
+/// snapshot's length.
+#[derive(Clone, Copy)]
+struct FastAt {
+    function: c_int,
+    len: usize,
+}
+
+/// The leading elements of a value that the fast loop took: `read` of them, the tuples of
+/// `Given` at the indices below `next` but those `passed` over (in increasing order), and
+/// whether they were all the value's keys (`finished`).
+struct Prefix {
+    read: usize,
+    next: usize,
+    finished: bool,
+    passed: Vec<usize>,
+}
+
+/// The non-negative integer at `index`, when it is one.
+///
+/// # Safety
+/// `state` is a valid Lua state and `index` a valid stack index in it.
+unsafe fn count_at(state: *mut ffi::lua_State, index: c_int) -> Option<usize> {
+    if ffi::lua_type(state, index) != ffi::LUA_TNUMBER {
+        return None;
+    }
+    let x = ffi::lua_tonumber(state, index);
+    let k = x as usize; // saturating; equal back only when integral and in range
+    (k as f64 == x).then_some(k)
+}
+
+/// Runs the fast loop ([`Fast`]) over the list at `table` (of raw length `n`, with no
+/// metatable, still `given`'s list) and reads what it took, or `None` when it failed (it
+/// can only run out of memory) or gave something [`read_ours`] could not go on from.
+///
+/// # Safety
+/// As [`read_ours`], with ten free stack slots, and the loop and its snapshot at
+/// `fast.function` and `fast.function + 1`. The loop runs under `lua_pcall`, so no error
+/// unwinds through here; it calls nothing of the domain's (`next`, `type`, `rawequal` and
+/// `getmetatable` on tables with no `__metatable` it did not check for, indexing its own
+/// snapshot) and changes no table but the list of passed positions it makes.
+unsafe fn fast_prefix(
+    state: *mut ffi::lua_State,
+    table: c_int,
+    fast: FastAt,
+    arity: usize,
+    n: usize,
+    given: Given<'_>,
+) -> Option<Prefix> {
+    let len = fast
+        .len
+        .min(given.tuples.len())
+        .min(given.ours.tuples.len());
+    ffi::lua_pushvalue(state, fast.function);
+    ffi::lua_pushvalue(state, table);
+    ffi::lua_pushvalue(state, fast.function + 1);
+    for count in [len, arity, n] {
+        ffi::lua_pushinteger(state, count as ffi::lua_Integer);
+    }
+    if ffi::lua_pcall(state, 5, 4, 0) != 0 {
+        ffi::lua_settop(state, table);
+        return None;
+    }
+    let (read, p) = (count_at(state, table + 1), count_at(state, table + 2));
+    let finished = ffi::lua_toboolean(state, table + 3) != 0;
+    let mut passed = Vec::new();
+    let listed = table + 4;
+    if ffi::lua_type(state, listed) == ffi::LUA_TTABLE {
+        for i in 1..=ffi::lua_rawlen(state, listed) {
+            ffi::lua_rawgeti(state, listed, i as ffi::lua_Integer);
+            let position = count_at(state, -1);
+            ffi::lua_settop(state, -2);
+            match position {
+                // 1-based positions, in increasing order
+                Some(r) if r > passed.last().map_or(0, |&last| last + 1) => passed.push(r - 1),
+                _ => {
+                    ffi::lua_settop(state, table);
+                    return None;
+                }
+            }
+        }
+    }
+    ffi::lua_settop(state, table);
+    let (read, next) = (read?, p?.checked_sub(1)?);
+    let consistent = read <= n
+        && next <= len
+        && passed.last().is_none_or(|&last| last < next)
+        && next - passed.len() == read;
+    consistent.then_some(Prefix {
+        read,
+        next,
+        finished,
+        passed,
+    })
+}
+
 /// What [`read_ours`] read: how many elements, their addresses when the value is still ours,
 /// and whether each gave the tuple its table was made from.
 struct OursRead {
@@ -310,10 +441,11 @@ struct OursRead {
 }
 
 /// Where [`read_ours`] puts what it reads: the tuples, a buffer for one tuple's terms, and
-/// what makes terms and tuples.
+/// what makes terms and tuples of the fluent's arity.
 struct TupleSink<'a, 'r> {
     tuples: &'a mut Vec<Tuple>,
     terms: &'a mut Terms,
+    arity: usize,
     interner: &'a mut Interner,
     reuse: &'r dyn Fn(&[Term]) -> Option<Tuple>,
 }
@@ -351,17 +483,20 @@ unsafe fn index_key(state: *mut ffi::lua_State, index: c_int, max: usize) -> Opt
 /// `into.tuples` (the one it was made from, when a table still holds its terms); returns how
 /// many elements were read, their addresses when that is all `n` and the list has no other
 /// key (the value is still ours), and whether each gave the tuple it was made from. Stops
-/// before the first element that is not ours, which the caller reads plainly.
+/// before the first element that is not ours, which the caller reads plainly. With `start`,
+/// the elements the fast loop took ([`fast_prefix`]) are the first ones, and the walk goes on
+/// from the last key it took (the same walk: `lua_next` goes through a table in one order).
 ///
 /// # Safety
 /// As [`flatten_at`]: the list is at `table`, the top of the stack, with four free slots above.
-/// `lua_next` is given only keys it gave, over tables that are not modified.
+/// `lua_next` is given only keys it gave (or, with `start`, the key `start.read`, which the
+/// fast loop's `next` gave), over tables that are not modified.
 unsafe fn read_ours(
     state: *mut ffi::lua_State,
     table: c_int,
-    arity: usize,
     n: usize,
     given: Given<'_>,
+    start: Option<Prefix>,
     into: &mut TupleSink<'_, '_>,
     mut addresses: Vec<usize>,
 ) -> OursRead {
@@ -373,8 +508,30 @@ unsafe fn read_ours(
     let mut read = 0;
     let mut walked_all = true;
     let mut all_made_from = true;
-    ffi::lua_pushnil(state);
-    while ffi::lua_next(state, table) != 0 {
+    // The walk goes on after the elements the fast loop took (from the key `read`), or
+    // begins.
+    let mut resume = true;
+    match start {
+        Some(prefix) => {
+            // The tuples between the ones passed over, and up to `next`.
+            let mut from = 0;
+            for &to in prefix.passed.iter().chain([&prefix.next]) {
+                into.tuples.extend_from_slice(&given.tuples[from..to]);
+                addresses.extend_from_slice(&given.ours.tuples[from..to]);
+                from = to + 1;
+            }
+            (read, next) = (prefix.read, prefix.next);
+            if prefix.finished {
+                resume = false;
+            } else if read == 0 {
+                ffi::lua_pushnil(state);
+            } else {
+                ffi::lua_pushinteger(state, read as ffi::lua_Integer);
+            }
+        }
+        None => ffi::lua_pushnil(state),
+    }
+    while resume && ffi::lua_next(state, table) != 0 {
         let found = (index_key(state, key, n) == Some(read + 1)
             && ffi::lua_type(state, tuple) == ffi::LUA_TTABLE)
             .then(|| {
@@ -406,7 +563,7 @@ unsafe fn read_ours(
             // It no longer holds them (tuple_is reads a term as read_tuple does, so the
             // terms read are not those), or there is no tuple it was made from.
             _ => {
-                if !read_tuple(state, tuple, arity, into) {
+                if !read_tuple(state, tuple, into) {
                     walked_all = false;
                     break;
                 }
@@ -429,16 +586,16 @@ unsafe fn read_ours(
 }
 
 /// Reads into `into.terms` the terms of the tuple at `tuple` and says whether its keys are
-/// exactly `1..=arity` and its values terms (read with `lua_next`, placed by key).
+/// exactly `1..=into.arity` and its values terms (read with `lua_next`, placed by key).
 ///
 /// # Safety
 /// As [`read_ours`], with the tuple at `tuple`, the top of the stack, and two free slots.
 unsafe fn read_tuple(
     state: *mut ffi::lua_State,
     tuple: c_int,
-    arity: usize,
     into: &mut TupleSink<'_, '_>,
 ) -> bool {
+    let arity = into.arity;
     into.terms.clear();
     into.terms.resize(arity, Term::Bool(false));
     walk_tuple(state, tuple, arity, |j| {

@@ -199,6 +199,18 @@ impl Generator<'_, '_> {
             // `nil` is a value only as a function's result: a nil field is missing.
             let n = if as_function { 3 } else { 2 };
             ["false", "true", "nil"][self.chooser.below(n)].to_string()
+        } else if self.chooser.chance(15) {
+            // A long value, 16 to 24 tuples whose first terms are 1..n: the native backend
+            // reads an effect's prev of 16 tuples or more with a Lua loop on LuaJIT
+            // (lua_host.rs, FAST_READ), and the effects here change such a prev in place.
+            let n = 16 + self.chooser.below(9);
+            let mut tuples = Vec::with_capacity(n);
+            for k in 1..=n {
+                let mut terms = vec![k.to_string()];
+                terms.extend((1..arity).map(|_| self.constant()));
+                tuples.push(format!("{{{}}}", terms.join(", ")));
+            }
+            format!("{{{}}}", tuples.join(", "))
         } else {
             let n = self.chooser.below(4);
             let tuples: Vec<String> = (0..n).map(|_| self.tuple_of_constants(arity)).collect();
@@ -286,7 +298,7 @@ impl Generator<'_, '_> {
             };
         }
         let simple = |g: &mut Self| -> String {
-            match g.chooser.below(4) {
+            match g.chooser.below(5) {
                 0 => format!(
                     "prev[#prev + 1] = {}; return prev",
                     g.axiom_tuple(arity, action_arity)
@@ -301,6 +313,11 @@ impl Generator<'_, '_> {
                         (0..n).map(|_| g.axiom_tuple(arity, action_arity)).collect();
                     format!("return {{{}}}", tuples.join(", "))
                 }
+                // A tuple of prev changed in place (rule 14: read again as it now is).
+                3 => format!(
+                    "if prev[2] then prev[2][1] = {} end return prev",
+                    g.axiom_term(action_arity)
+                ),
                 _ => "return nil".into(),
             }
         };
