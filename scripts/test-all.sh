@@ -7,7 +7,8 @@
 #     differential property tests and the out-of-memory tests again under embedded Lua 5.1 and
 #     LuaJIT builds.
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
-#     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit.
+#     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit, and
+#     on native under luajit -joff.
 #  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
 #  5. The benchmarks' smoke run: every workload at a small size, results checked, no timing;
 #     and benches/goals.sh, which reads a cross.sh table against the goals, on made-up tables.
@@ -69,6 +70,15 @@ for impl in reference native; do
   section "compat corpus: $impl on stock interpreters"
   bash compat_tests/run-stock.sh "$impl"
 done
+
+# With LuaJIT's JIT off, native reads every value through the C API, as on Lua 5.1
+# (api.lua's snapshot declines); with it on, large ones through a Lua loop.
+if command -v luajit >/dev/null 2>&1; then
+  section "compat corpus: native on stock luajit with its JIT off (luajit -joff)"
+  luajit -joff compat_tests/run.lua --impl native compat_tests/cases/*.lua
+else
+  skip "luajit -joff (Debian package luajit)"
+fi
 
 if command -v luarocks >/dev/null 2>&1; then
   section "luarocks make into a scratch tree"

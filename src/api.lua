@@ -214,7 +214,11 @@ end
 -- positions passed over (nil when none); raw_lua.rs goes on from there with the C API.
 local ok_new, new_table = pcall(require, "table.new")
 if not ok_new or type(new_table) ~= "function" then new_table = nil end
+-- With the JIT off (jit.off(), luajit -joff) these loops run in the interpreter, slower than
+-- the C API: no snapshot then, and the C API reads the value.
+local jit_status = type(jit) == "table" and type(jit.status) == "function" and jit.status or nil
 function helpers.snapshot(list, n, a, m)
+  if jit_status and not jit_status() then return nil end
   local stride = a + 1
   m = m or (new_table and new_table(n * stride, 0)) or {}
   if a == 1 then

@@ -725,16 +725,17 @@ impl Host for LuaHost {
                 raw_lua::new_list(&lua, prev, &world.interner.borrow()).map_err(host_error)?;
             (Value::Table(list), Some(ours), None)
         };
-        // On LuaJIT a large prev is copied first (into the table that held the last copy of
-        // a kept value), for the fast read of what comes back.
+        // On LuaJIT, with its JIT on, a large prev is copied first (into the table that held
+        // the last copy of a kept value), for the fast read of what comes back.
         let helpers;
         let snapshot = match (&prev_value, &ours) {
             (Value::Table(list), Some(_)) if FAST_READ && prev.len() >= FAST_READ_MIN => {
                 helpers = self.shared.helpers(&lua)?;
                 helpers
                     .snapshot
-                    .call::<Table>((list, prev.len(), arity, old_snapshot))
+                    .call::<Option<Table>>((list, prev.len(), arity, old_snapshot))
                     .ok()
+                    .flatten()
                     .map(|snapshot| (&helpers.ours_prefix, snapshot))
             }
             _ => None,
