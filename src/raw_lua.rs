@@ -39,6 +39,9 @@ use crate::domain::{Domain, Named};
 use crate::protected::protected;
 use crate::term::{AtomArgs, Interner, StrId, Term, Tuple};
 
+#[cfg(test)]
+mod fast_read_tests;
+
 /// What is wrong with a value: `code` as the Lua `flatten` helper gave it (`"tuple"`: the
 /// i-th element is not a table, `"length"`: it has `j` elements, `"term"`: its j-th element
 /// is not a term), and the Lua type of the offending element (`"NaN"` for NaN).
@@ -158,23 +161,25 @@ pub fn flatten(
             }
             let given = given.filter(|g| g.ours.list == value.to_pointer() as usize);
             // The fast loop and its snapshot go below the value, at top + 1 and top + 2.
-            let fast = match given.and_then(|g| g.fast) {
-                Some(fast) => {
-                    raw.push(fast.ours_prefix)?;
-                    raw.push(fast.snapshot)?;
-                    Some(FastAt {
-                        function: top + 1,
-                        len: fast.len,
-                    })
-                }
-                None => None,
-            };
-            raw.push(value)?;
-            let table = ffi::lua_gettop(state);
-            let given = given.map(|given| (given, fast));
-            let result = flatten_at(state, table, arity, interner, given, reuse, room);
+            let fast = given.and_then(|g| g.fast);
+            let pushed = match fast {
+                Some(fast) => raw
+                    .push(fast.ours_prefix)
+                    .and_then(|()| raw.push(fast.snapshot)),
+                None => Ok(()),
+            }
+            .and_then(|()| raw.push(value));
+            let result = pushed.map(|()| {
+                let fast = fast.map(|fast| FastAt {
+                    function: top + 1,
+                    len: fast.len,
+                });
+                let given = given.map(|given| (given, fast));
+                let table = ffi::lua_gettop(state);
+                flatten_at(state, table, arity, interner, given, reuse, room)
+            });
             ffi::lua_settop(state, top);
-            Ok(result)
+            result
         }
     })
 }
@@ -424,7 +429,14 @@ unsafe fn fast_prefix(
         && next <= len
         && passed.last().is_none_or(|&last| last < next)
         && next - passed.len() == read;
-    consistent.then_some(Prefix {
+    // `read_ours` goes on from the key `read`: `lua_next` raises an error for a key that is
+    // not there, which must not unwind through Rust frames.
+    let resumable = finished || read == 0 || {
+        let present = ffi::lua_rawgeti(state, table, read as ffi::lua_Integer) != ffi::LUA_TNIL;
+        ffi::lua_settop(state, table);
+        present
+    };
+    (consistent && resumable).then_some(Prefix {
         read,
         next,
         finished,
