@@ -209,9 +209,10 @@ end
 -- metatable), walks v with next as raw_lua.rs's `read_ours` does and takes its leading
 -- elements that are still, unchanged, tuple tables of prev: the key read + 1, a table of the
 -- snapshot after the last one taken, no metatable, its keys exactly 1..a holding the terms
--- copied (raw equality, the same subtype and sign of zero). It returns how many it took, the
--- snapshot position after the last one taken, whether that was the end of v, and the
--- positions passed over (nil when none); raw_lua.rs goes on from there with the C API.
+-- copied (raw equality, the same subtype and sign of zero). It returns the snapshot position
+-- after the last one taken, whether that was the end of v, and the positions passed over (nil
+-- when none; every other position before it was taken); raw_lua.rs goes on from there with
+-- the C API.
 local ok_new, new_table = pcall(require, "table.new")
 if not ok_new or type(new_table) ~= "function" then new_table = nil end
 -- With the JIT off (jit.off(), luajit -joff) these loops run in the interpreter, slower than
@@ -246,6 +247,7 @@ function helpers.ours_prefix(v, m, n, a, len)
     while q <= n and not rawequal(m[at], t) do q, at = q + 1, at + stride end
     if q > n or getmetatable(t) ~= nil then break end
     if a == 1 then
+      -- The usual one term, without the loop below (4 % of elevator(1000)'s instructions).
       local key, x = next(t)
       if key ~= 1 or next(t, 1) ~= nil then break end
       local e = m[at + 1]
@@ -269,7 +271,7 @@ function helpers.ours_prefix(v, m, n, a, len)
     p, read = q + 1, read + 1
     k, t = next(v, k)
   end
-  return read, p, k == nil, passed
+  return p, k == nil, passed
 end
 -- How many arguments each of the axioms 1..n can see: its declared parameters, or -1 for
 -- a vararg or C function (or when the debug library cannot tell).

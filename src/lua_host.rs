@@ -772,7 +772,6 @@ impl Host for LuaHost {
                     .map(|(ours_prefix, snapshot)| raw_lua::Fast {
                         ours_prefix,
                         snapshot,
-                        len: prev.len(),
                     });
                 (
                     raw_lua::Given {
@@ -785,8 +784,8 @@ impl Host for LuaHost {
             }),
         )?;
         // The addresses of the prev just read back are done with: their vector is the spare.
-        if let Some(given) = ours {
-            let mut addresses = given.tuples;
+        if let Some(ours) = ours {
+            let mut addresses = ours.tuples;
             addresses.clear();
             self.spare_addresses.set(addresses);
         }

@@ -170,11 +170,7 @@ pub fn flatten(
             }
             .and_then(|()| raw.push(value));
             let result = pushed.map(|()| {
-                let fast = fast.map(|fast| FastAt {
-                    function: top + 1,
-                    len: fast.len,
-                });
-                let given = given.map(|given| (given, fast));
+                let given = given.map(|given| (given, fast.map(|_| top + 1)));
                 let table = ffi::lua_gettop(state);
                 flatten_at(state, table, arity, interner, given, reuse, room)
             });
@@ -230,13 +226,13 @@ pub struct Given<'a> {
 /// The Lua loop of `api.lua` (`ours_prefix`) that walks a returned value as [`read_ours`]
 /// does, for the leading elements that are, unchanged, tuple tables of `prev`, and the
 /// `snapshot` it compares with: prev's tables in order, each followed by its terms, taken
-/// before the axiom ran. Its `len` tables are those of `Given::ours.tuples`, in that order
-/// (`new_list` made them so, or the read that kept the list found them so).
+/// before the axiom ran. Its tables, one per tuple of `Given::tuples`, are those of
+/// `Given::ours.tuples`, in that order (`new_list` made them so, or the read that kept the
+/// list found them so).
 #[derive(Clone, Copy)]
 pub struct Fast<'a> {
     pub ours_prefix: &'a mlua::Function,
     pub snapshot: &'a Table,
-    pub len: usize,
 }
 
 /// Whether the table at `index` has a metatable (raw; nothing is left on the stack).
@@ -263,8 +259,8 @@ fn tuple_of(terms: &[Term], reuse: &dyn Fn(&[Term]) -> Option<Tuple>) -> Tuple {
 ///
 /// # Safety
 /// `state` is a valid Lua state with a table at `table`, the top of its stack, and four free
-/// stack slots (with a fast loop for `given`, ten, and the loop and its snapshot where
-/// [`FastAt`] says). Only raw reads, type queries, `lua_getmetatable`, `lua_topointer` and
+/// stack slots (with a fast loop for `given`, ten, and the loop and its snapshot at the
+/// stack index given with it and the one above). Only raw reads, type queries, `lua_getmetatable`, `lua_topointer` and
 /// `lua_next` (through [`read_ours`]) are made, and the fast loop under `lua_pcall` (through
 /// [`fast_prefix`]), and `lua_tolstring` only on strings, none of
 /// which can raise an error; the pointer `lua_tolstring` gives is used while its string is on
@@ -275,7 +271,7 @@ unsafe fn flatten_at(
     table: c_int,
     arity: usize,
     interner: &mut Interner,
-    given: Option<(Given<'_>, Option<FastAt>)>,
+    given: Option<(Given<'_>, Option<c_int>)>,
     reuse: &dyn Fn(&[Term]) -> Option<Tuple>,
     room: Room,
 ) -> Result<ReadValue, BadValue> {
@@ -291,7 +287,7 @@ unsafe fn flatten_at(
     // that name what is wrong.
     let ours = match given {
         Some((given, fast)) if !has_metatable(state, table) => {
-            let start = fast.and_then(|fast| fast_prefix(state, table, fast, arity, n, given));
+            let start = fast.and_then(|at| fast_prefix(state, table, at, arity, n, given));
             let mut into = TupleSink {
                 tuples: &mut tuples,
                 terms: &mut terms,
@@ -341,16 +337,8 @@ unsafe fn flatten_at(
     })
 }
 
-/// Where [`flatten`] put the fast loop of [`Fast`] (its snapshot just above it), and the
-/// snapshot's length.
-#[derive(Clone, Copy)]
-struct FastAt {
-    function: c_int,
-    len: usize,
-}
-
-/// The leading elements of a value that the fast loop took: `read` of them, the tuples of
-/// `Given` at the indices below `next` but those `passed` over (in increasing order), and
+/// The leading elements of a value that the fast loop took: the tuples of `Given` at the
+/// indices below `next` but those `passed` over (in increasing order), `read` of them, and
 /// whether they were all the value's keys (`finished`).
 struct Prefix {
     read: usize,
@@ -359,62 +347,47 @@ struct Prefix {
     passed: Vec<usize>,
 }
 
-/// The non-negative integer at `index`, when it is one.
-///
-/// # Safety
-/// `state` is a valid Lua state and `index` a valid stack index in it.
-unsafe fn count_at(state: *mut ffi::lua_State, index: c_int) -> Option<usize> {
-    if ffi::lua_type(state, index) != ffi::LUA_TNUMBER {
-        return None;
-    }
-    let x = ffi::lua_tonumber(state, index);
-    let k = x as usize; // saturating; equal back only when integral and in range
-    (k as f64 == x).then_some(k)
-}
-
 /// Runs the fast loop ([`Fast`]) over the list at `table` (of raw length `n`, with no
 /// metatable, still `given`'s list) and reads what it took, or `None` when it failed (it
 /// can only run out of memory) or gave something [`read_ours`] could not go on from.
 ///
 /// # Safety
-/// As [`read_ours`], with ten free stack slots, and the loop and its snapshot at
-/// `fast.function` and `fast.function + 1`. The loop runs under `lua_pcall`, so no error
+/// As [`read_ours`], with ten free stack slots, and the loop and its snapshot at `function`
+/// and `function + 1`. The loop runs under `lua_pcall`, so no error
 /// unwinds through here; it calls nothing of the domain's (`next`, `type`, `rawequal` and
 /// `getmetatable` on tables with no `__metatable` it did not check for, indexing its own
 /// snapshot) and changes no table but the list of passed positions it makes.
 unsafe fn fast_prefix(
     state: *mut ffi::lua_State,
     table: c_int,
-    fast: FastAt,
+    function: c_int,
     arity: usize,
     n: usize,
     given: Given<'_>,
 ) -> Option<Prefix> {
-    let len = fast
-        .len
-        .min(given.tuples.len())
-        .min(given.ours.tuples.len());
-    ffi::lua_pushvalue(state, fast.function);
+    let len = given.tuples.len().min(given.ours.tuples.len());
+    ffi::lua_pushvalue(state, function);
     ffi::lua_pushvalue(state, table);
-    ffi::lua_pushvalue(state, fast.function + 1);
+    ffi::lua_pushvalue(state, function + 1);
     for count in [len, arity, n] {
         ffi::lua_pushinteger(state, count as ffi::lua_Integer);
     }
-    if ffi::lua_pcall(state, 5, 4, 0) != 0 {
+    if ffi::lua_pcall(state, 5, 3, 0) != 0 {
         ffi::lua_settop(state, table);
         return None;
     }
-    let (read, p) = (count_at(state, table + 1), count_at(state, table + 2));
-    let finished = ffi::lua_toboolean(state, table + 3) != 0;
+    // The position after the last one taken, 1 to len + 1; the positions passed over, from
+    // 1 up, in increasing order and below it.
+    let p = index_key(state, table + 1, len + 1);
+    let finished = ffi::lua_toboolean(state, table + 2) != 0;
     let mut passed = Vec::new();
-    let listed = table + 4;
+    let listed = table + 3;
     if ffi::lua_type(state, listed) == ffi::LUA_TTABLE {
         for i in 1..=ffi::lua_rawlen(state, listed) {
             ffi::lua_rawgeti(state, listed, i as ffi::lua_Integer);
-            let position = count_at(state, -1);
+            let position = index_key(state, -1, len);
             ffi::lua_settop(state, -2);
             match position {
-                // 1-based positions, in increasing order
                 Some(r) if r > passed.last().map_or(0, |&last| last + 1) => passed.push(r - 1),
                 _ => {
                     ffi::lua_settop(state, table);
@@ -424,11 +397,10 @@ unsafe fn fast_prefix(
         }
     }
     ffi::lua_settop(state, table);
-    let (read, next) = (read?, p?.checked_sub(1)?);
-    let consistent = read <= n
-        && next <= len
-        && passed.last().is_none_or(|&last| last < next)
-        && next - passed.len() == read;
+    let next = p? - 1;
+    // Every position before `next` was taken or passed over.
+    let read = next.checked_sub(passed.len())?;
+    let consistent = read <= n && passed.last().is_none_or(|&last| last < next);
     // `read_ours` goes on from the key `read`: `lua_next` raises an error for a key that is
     // not there, which must not unwind through Rust frames.
     let resumable = finished || read == 0 || {
@@ -462,9 +434,9 @@ struct TupleSink<'a, 'r> {
     reuse: &'r dyn Fn(&[Term]) -> Option<Tuple>,
 }
 
-/// The key at `index` when it is an integer from 1 to `max` (a number key with an integral
-/// value: Lua 5.4 stores a float key with one as that integer, and Lua 5.1 and LuaJIT have
-/// only floats). One type query and one conversion; a string key is not converted.
+/// The key (or count) at `index` when it is an integer from 1 to `max` (a number key with an
+/// integral value: Lua 5.4 stores a float key with one as that integer, and Lua 5.1 and LuaJIT
+/// have only floats). One type query and one conversion; a string key is not converted.
 ///
 /// # Safety
 /// `state` is a valid Lua state and `index` a valid stack index in it.

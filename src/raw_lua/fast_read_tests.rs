@@ -92,7 +92,6 @@ fn read_back(
     let fast = loop_.map(|ours_prefix| Fast {
         ours_prefix,
         snapshot: &snapshot,
-        len: prev.len(),
     });
     let given = Given {
         ours: &ours,
@@ -160,28 +159,24 @@ fn a_loop_whose_answer_cannot_be_gone_on_from_is_not_believed() {
     let s = setup();
     let mut interner = Interner::default();
     let prev = numbered(20, 1, &mut interner);
-    // Each: the fake loop, and the change it answers for.
+    // Each: the fake loop (what it returns: the position after the last one taken, whether
+    // that was the end, the positions passed over), and the change it answers for.
     let cases = [
         // it fails
         ("error('boom')", "return function(p) return p end"),
-        // read more than the value holds, or than its positions allow
+        // takes more than the value holds, or positions beyond the copy
         (
-            "return 25, 26, true, nil",
-            "return function(p) return p end",
+            "return 21, true, nil",
+            "return function(p) table.remove(p, 1); return p end",
         ),
-        ("return 5, 3, false, nil", "return function(p) return p end"),
-        // positions passed over out of order, or not numbers
-        (
-            "return 2, 5, false, {3, 2}",
-            "return function(p) return p end",
-        ),
-        (
-            "return 2, 4, false, {'a'}",
-            "return function(p) return p end",
-        ),
+        ("return 30, false, nil", "return function(p) return p end"),
+        // positions passed over out of order, not before the position, or not numbers
+        ("return 5, false, {3, 2}", "return function(p) return p end"),
+        ("return 3, false, {3}", "return function(p) return p end"),
+        ("return 4, false, {'a'}", "return function(p) return p end"),
         // goes on from a key that is not there (lua_next would raise)
         (
-            "return 3, 4, false, nil",
+            "return 4, false, nil",
             "return function(p) p[3] = nil; return p end",
         ),
     ];
