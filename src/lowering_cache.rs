@@ -7,7 +7,7 @@
 //! and env of the call. The next call with the same program table and env replays the reads:
 //! when each read gives again what it gave (raw equality, the same number subtype, the same
 //! sign of zero), the lowering would be the same, and it is reused; otherwise the call lowers
-//! afresh. See [`Check`] for how the reads are replayed on each host.
+//! afresh. See `Check` for how the reads are replayed on each host.
 //!
 //! In: the reads of one lowering and its result. Out: that result again, or nothing. A
 //! table-valued `initially` is not part of what is reused: its contents are read again at

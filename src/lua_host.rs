@@ -241,7 +241,7 @@ pub struct BaseStrings {
 }
 
 impl BaseStrings {
-    /// The strings of the ids `0..len` (at most the first [`BASE_CACHED`]), none made yet.
+    /// The strings of the ids `0..len` (at most the first `BASE_CACHED`), none made yet.
     pub fn new(len: usize) -> BaseStrings {
         BaseStrings {
             strings: Rc::default(),

@@ -2,7 +2,7 @@
 //! `D_act` and `D_proc` in `env` and the tables they name, read up front (`Do`, `solutions`)
 //! or when a name is met (`holds`, `has_fval`), and a fluent's `initially` given as a value.
 //!
-//! In: `env`. Out: the [`Domain`]'s fluents, actions and procedures (with the axiom functions
+//! In: `env`. Out: the [`Domain`](crate::domain::Domain)'s fluents, actions and procedures (with the axiom functions
 //! stored in the lowering's axiom table), and the procedure bodies to lower. Invariant: a
 //! name stands in one set only, and its checks run in the reference's order.
 

@@ -1,0 +1,148 @@
+//! Building Lua tables raw: an effect axiom's `prev` and `has_fval`'s result (a new list of
+//! new tuple tables, SPEC §10, §15 rule 21), and moving a situation table to another node
+//! (SPEC §9's layout).
+//!
+//! In: tuples, or a situation table and the actions to append. Out: the new list (with the
+//! addresses of its tuple tables, for `prev`), or the moved table. Invariant: every job that
+//! allocates runs under `protected` (`lua_pcall`), in a closure that owns nothing with a
+//! destructor, so running out of memory unwinds to the pcall and past no Rust frame.
+
+use std::os::raw::c_int;
+
+use mlua::{ffi, Lua, Table, Value};
+
+use super::Ours;
+use crate::protected::protected;
+use crate::term::{Interner, StrId, Term, Tuple};
+
+/// Pushes a term as the Lua value it was given as (rule 14): mlua's own pushes for each kind.
+///
+/// # Safety
+/// `state` is a valid Lua state with a free stack slot, in protected mode (pushing a string
+/// may allocate, and raise on running out of memory).
+unsafe fn push_term(state: *mut ffi::lua_State, term: Term, interner: &Interner) {
+    match term {
+        Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
+        Term::Int(i) => ffi::lua_pushinteger(state, i),
+        Term::Num(x) => ffi::lua_pushnumber(state, x),
+        Term::Str(id) => {
+            let bytes = interner.bytes(id);
+            ffi::lua_pushlstring(state, bytes.as_ptr().cast(), bytes.len());
+        }
+    }
+}
+
+/// A Lua table size hint for `n` elements (a hint only: larger counts are capped).
+fn size_hint(n: usize) -> c_int {
+    c_int::try_from(n).unwrap_or(c_int::MAX)
+}
+
+/// Pushes a new table whose elements `1..=n` are `terms` (a tuple, or an action's arguments).
+///
+/// # Safety
+/// `state` is a valid Lua state with two free stack slots, in protected mode (making the
+/// table and pushing a string may allocate, and raise on running out of memory).
+unsafe fn push_terms_table(state: *mut ffi::lua_State, terms: &[Term], interner: &Interner) {
+    ffi::lua_createtable(state, size_hint(terms.len()), 0);
+    for (j, term) in terms.iter().enumerate() {
+        push_term(state, *term, interner);
+        ffi::lua_rawseti(state, -2, (j + 1) as ffi::lua_Integer);
+    }
+}
+
+/// A new list of new tuple tables holding `tuples` (SPEC §15 rule 21: an effect axiom's
+/// `prev`), built raw, with the addresses [`flatten`](super::flatten) checks a returned value against.
+pub fn new_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Result<(Table, Ours)> {
+    let mut addresses = Vec::with_capacity(tuples.len());
+    let list = build_list(lua, tuples, interner, Some(&mut addresses))?;
+    let list_address = list.to_pointer() as usize;
+    Ok((
+        list,
+        Ours {
+            list: list_address,
+            tuples: addresses,
+        },
+    ))
+}
+
+/// A new list of new tuple tables holding `tuples` (SPEC §10: `has_fval`'s result), built
+/// raw.
+pub fn new_tuple_list(lua: &Lua, tuples: &[Tuple], interner: &Interner) -> mlua::Result<Table> {
+    build_list(lua, tuples, interner, None)
+}
+
+/// The list of [`new_list`] and [`new_tuple_list`]; with `addresses` (empty, with room for
+/// every tuple), also the addresses of the tuple tables, in order.
+fn build_list(
+    lua: &Lua,
+    tuples: &[Tuple],
+    interner: &Interner,
+    mut addresses: Option<&mut Vec<usize>>,
+) -> mlua::Result<Table> {
+    debug_assert!(addresses
+        .as_ref()
+        .is_none_or(|a| a.is_empty() && a.capacity() >= tuples.len()));
+    // SAFETY: `protected` runs the closure under lua_pcall, so running out of memory while a
+    // table or string is made unwinds (longjmp) to its pcall, not past a Rust frame with a
+    // destructor: the closure owns nothing, and `addresses` has room for every push (no
+    // allocation inside). Three stack slots are made sure of (the list, a tuple, a term);
+    // the list is left on the stack as the result. Indices are within the lengths given.
+    let list = unsafe {
+        protected(lua, None, |state| {
+            ffi::luaL_checkstack(state, 3, std::ptr::null());
+            ffi::lua_createtable(state, size_hint(tuples.len()), 0);
+            for (i, tuple) in tuples.iter().enumerate() {
+                push_terms_table(state, tuple, interner);
+                if let Some(addresses) = addresses.as_deref_mut() {
+                    addresses.push(ffi::lua_topointer(state, -1) as usize);
+                }
+                ffi::lua_rawseti(state, -2, (i + 1) as ffi::lua_Integer);
+            }
+        })?
+    };
+    match list {
+        Value::Table(list) => Ok(list),
+        _ => Err(mlua::Error::runtime("build_list made no table")),
+    }
+}
+
+/// Moves a situation table (SPEC §9's layout) that holds `len` actions to one that keeps the
+/// first `keep` and then holds a new `{name, args}` table per action of `actions` (its name
+/// and its number of arguments, which are the next ones of `terms`), with raw writes (an
+/// axiom may have given the table a metatable: SPEC §15 rule 22).
+pub fn move_situation(
+    lua: &Lua,
+    table: &Table,
+    keep: usize,
+    len: usize,
+    actions: &[(StrId, usize)],
+    terms: &[Term],
+    interner: &Interner,
+) -> mlua::Result<()> {
+    // SAFETY: `protected` runs the closure under lua_pcall with the table at index 1, so
+    // running out of memory while a table or string is made unwinds (longjmp) to its pcall,
+    // not past a Rust frame with a destructor: the closure owns nothing. Three stack slots
+    // are made sure of (an entry, its arguments, a term); nothing is left on the stack.
+    unsafe {
+        protected(lua, Some(table), |state| {
+            ffi::luaL_checkstack(state, 3, std::ptr::null());
+            for i in (keep + 1..=len).rev() {
+                ffi::lua_pushnil(state);
+                ffi::lua_rawseti(state, 1, i as ffi::lua_Integer);
+            }
+            let mut rest = terms;
+            for (k, &(name, n_args)) in actions.iter().enumerate() {
+                let (args, after) = rest.split_at(n_args.min(rest.len()));
+                rest = after;
+                ffi::lua_createtable(state, 2, 0);
+                push_term(state, Term::Str(name), interner);
+                ffi::lua_rawseti(state, -2, 1);
+                push_terms_table(state, args, interner);
+                ffi::lua_rawseti(state, -2, 2);
+                ffi::lua_rawseti(state, 1, (keep + k + 1) as ffi::lua_Integer);
+            }
+            ffi::lua_settop(state, 0);
+        })?;
+    }
+    Ok(())
+}
