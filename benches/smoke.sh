@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # smoke.sh: every workload at a small size, once, on SWI-Prolog and on every Lua host and
-# backend that is present; checks each result (a few seconds; no timing). Exits 1 on a
+# backend that is present, and one batch of the phase probe (lua/do_batches.lua) on each host with
+# the native module; checks each result (a few seconds; no timing). Exits 1 on a
 # wrong result or an error. See benches/README.md.
 set -u
 cd "$(dirname "$0")/.." || exit 2
@@ -31,5 +32,10 @@ for c in "paper_elevator first 3" "paper_elevator all 3" "elevator first 1" "ele
     [ -f "target/modules/$(host_dir "$h")/golog.so" ] &&
       check "$h" benches/lua/runner.lua --impl native "$workload" "$size" "$mode"
   done
+done
+# The phase probe (benches/README.md, Figures): one batch, its check, on each host.
+for h in $HOSTS; do
+  command -v "$h" >/dev/null && [ -f "target/modules/$(host_dir "$h")/golog.so" ] || continue
+  check "$h" benches/lua/do_batches.lua 1
 done
 exit $status

@@ -7,8 +7,9 @@
 --
 -- Out: one line per run, `host=H batches=B ms=T1,T2,...` (each batch's os.clock() time, CPU
 -- time, in milliseconds: one batch is 1000 calls, so its milliseconds are the microseconds of
--- one call), then `fastest=... median=... slowest=...`. One call's trace per batch is checked
--- against the paper's, outside the clock; a wrong one exits 1.
+-- one call), then `result=ok fastest=... median=... slowest=...`. One call's trace per batch is
+-- checked against the paper's, outside the clock; a wrong one exits 1 (benches/smoke.sh runs
+-- one batch on each host).
 local batches = tonumber(arg[1] or "40")
 assert(batches and batches >= 1, "usage: do_batches.lua [BATCHES [MODULE_DIR]]")
 
@@ -45,5 +46,5 @@ local shown = {}
 for b = 1, batches do shown[b] = string.format("%.1f", times[b]) end
 print(string.format("host=%s batches=%d ms=%s", host, batches, table.concat(shown, ",")))
 table.sort(times)
-print(string.format("fastest=%.1f median=%.1f slowest=%.1f", times[1],
+print(string.format("result=ok fastest=%.1f median=%.1f slowest=%.1f", times[1],
   times[math.floor((batches + 1) / 2)], times[batches]))
