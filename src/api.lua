@@ -13,9 +13,11 @@ local retract_simple = raw.retract_simple
 -- Raised when Lua had no memory left even for the message (api.rs, `message`): a constant,
 -- made when this chunk loads.
 local OUT_OF_MEMORY = "golog: not enough memory"
+-- `holds` and `has_fval` take three arguments (SPEC §10; extra ones are ignored): named
+-- parameters, not `...`, which Lua 5.4 copies twice per call (once into the frame, once out).
 local function wrap1(f)
-  return function(...)
-    local ok, a = f(...)
+  return function(a1, a2, a3)
+    local ok, a = f(a1, a2, a3)
     if not ok then error(a or OUT_OF_MEMORY, 2) end
     return a
   end
