@@ -3,9 +3,11 @@
 //!
 //! In: node ids and terms from the search and the fluent store. Out: the axioms' answers as
 //! native values, checked (SPEC §15 rule 21), and their errors prefixed with the call they
-//! came from (COMPATIBILITY item 14). Situation tables come from a small pool: a table is
-//! moved to the node of each call by popping and pushing entries, and stays unchanged while
-//! the call it was handed to runs (rule 22), so nested calls take another one. Invariant:
+//! came from (COMPATIBILITY item 14). Situation tables come from a small pool
+//! (`situations.rs`): a table is moved to the node of each call by popping and pushing
+//! entries, and stays unchanged while the call it was handed to runs (rule 22), so nested
+//! calls take another one; the arguments' Lua strings are made once and kept (`strings.rs`).
+//! Invariant:
 //! the number of live mlua handles held here is a small constant plus the pool, whatever the
 //! search does; every axiom call marks itself in [`Shared`] (so `Do` inside it is refused).
 //!
@@ -21,8 +23,7 @@ use std::cell::{Cell, RefCell};
 use std::os::raw::c_int;
 use std::rc::Rc;
 
-use mlua::{ffi, Function, Lua, LuaString, Table, Value, WeakLua};
-use smallvec::SmallVec;
+use mlua::{ffi, Function, Lua, Table, Value, WeakLua};
 
 use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
@@ -31,8 +32,14 @@ use crate::lower::describe;
 use crate::protected::string_at;
 use crate::raw_lua;
 use crate::situation::NodeId;
-use crate::term::{Interner, StrId, Term, Tuple};
+use crate::term::{Interner, Term, Tuple};
 use crate::world::{EffectValue, Host, World};
+
+mod situations;
+mod strings;
+
+use situations::SitTable;
+pub use strings::BaseStrings;
 
 /// An mlua error as ours: running out of memory and Lua's stack limit say so; anything else
 /// is the host's failure.
@@ -71,10 +78,6 @@ pub struct Shared {
     pub lowerings: crate::lowering_cache::LoweringCache,
     helpers: std::cell::OnceCell<Rc<Helpers>>,
 }
-
-/// The list room a new pooled situation table starts with (a robot's call, such as the
-/// paper's elevator, reaches depth 10).
-const SIT_ROOM: usize = 16;
 
 /// The Lua helpers through which axioms are called (`api.lua`), fetched once.
 pub struct Helpers {
@@ -133,13 +136,6 @@ impl Drop for Running {
     fn drop(&mut self) {
         self.shared.active.borrow_mut().pop();
     }
-}
-
-struct SitTable {
-    table: Table,
-    node: NodeId,
-    len: usize,
-    pinned: u32,
 }
 
 pub struct LuaHost {
@@ -230,31 +226,6 @@ impl Drop for CallGuard<'_> {
     }
 }
 
-/// The Lua strings of a lowering's interned strings (ids `0..len`), made as calls that reuse
-/// the lowering need them and kept for the next: those ids stand for the same bytes in every
-/// such call (each searches with a copy of the lowering's interner, which only grows), so a
-/// robot's loop does not make the program's strings again at every call.
-#[derive(Clone, Default)]
-pub struct BaseStrings {
-    strings: Rc<RefCell<Vec<Option<mlua::LuaString>>>>,
-    len: usize,
-}
-
-impl BaseStrings {
-    /// The strings of the ids `0..len` (at most the first `BASE_CACHED`), none made yet.
-    pub fn new(len: usize) -> BaseStrings {
-        BaseStrings {
-            strings: Rc::default(),
-            len: len.min(BASE_CACHED),
-        }
-    }
-}
-
-/// How many strings of a lowering are kept from one call to the next: each kept lowering
-/// ([`crate::lowering_cache::CAPACITY`]) holds references to at most this many, within the
-/// references Lua 5.1 and LuaJIT allow (see [`MAX_CACHED`]).
-const BASE_CACHED: usize = 256;
-
 impl LuaHost {
     pub fn new(
         lua: &Lua,
@@ -280,15 +251,6 @@ impl LuaHost {
         })
     }
 
-    /// The cache that holds the string of id `index` (at `index`): the lowering's for the
-    /// ids it interned, this host's own for the others.
-    fn cache_of(&self, index: usize) -> &RefCell<Vec<Option<mlua::LuaString>>> {
-        match &self.base {
-            Some(base) if index < base.len => &base.strings,
-            _ => &self.strings,
-        }
-    }
-
     pub fn env(&self) -> &Table {
         &self.env
     }
@@ -297,162 +259,6 @@ impl LuaHost {
         self.lua
             .try_upgrade()
             .ok_or_else(|| Error::Host("the Lua state is gone".into()))
-    }
-
-    /// The node a pinned situation table of this host stands for.
-    pub fn node_of(&self, table: &Table) -> Option<NodeId> {
-        if !self.search {
-            return None;
-        }
-        let sits = self.sits.borrow();
-        sits.iter()
-            .find(|sit| sit.pinned > 0 && sit.table.to_pointer() == table.to_pointer())
-            .map(|sit| sit.node)
-    }
-
-    fn term_value(lua: &Lua, world: &World, term: Term) -> Result<Value> {
-        Ok(match term {
-            Term::Bool(b) => Value::Boolean(b),
-            Term::Int(i) => Value::Integer(i),
-            Term::Num(f) => Value::Number(f),
-            Term::Str(s) => Value::String(
-                lua.create_string(world.interner.borrow().bytes(s))
-                    .map_err(host_error)?,
-            ),
-        })
-    }
-
-    /// A term as a Lua value, each string made once per call.
-    pub fn value_of(&self, lua: &Lua, world: &World, term: Term) -> Result<Value> {
-        let Term::Str(id) = term else {
-            return Self::term_value(lua, world, term);
-        };
-        let index = id.0 as usize;
-        let cache = self.cache_of(index);
-        if let Some(Some(s)) = cache.borrow().get(index) {
-            return Ok(Value::String(s.clone()));
-        }
-        let string = lua
-            .create_string(world.interner.borrow().bytes(id))
-            .map_err(host_error)?;
-        if index >= MAX_CACHED {
-            return Ok(Value::String(string));
-        }
-        let mut strings = cache.borrow_mut();
-        if strings.len() <= index {
-            strings.resize(index + 1, None);
-        }
-        strings[index] = Some(string.clone());
-        Ok(Value::String(string))
-    }
-
-    /// A situation table for `node` that the caller keeps (`Do`'s `s2`): a free pooled table
-    /// moved there and taken out of the pool, or a new one. Its entries are tables this call
-    /// made; axioms handed it could use it only while their call ran (SPEC §9, rule 22).
-    pub fn situation_table(&self, lua: &Lua, world: &World, node: NodeId) -> Result<Table> {
-        let free = {
-            let mut sits = self.sits.borrow_mut();
-            let free = sits.iter().position(|sit| sit.pinned == 0);
-            free.map(|i| sits.remove(i))
-        };
-        if let Some(sit) = free {
-            self.move_table(lua, world, &sit.table, sit.node, sit.len, node)?;
-            return Ok(sit.table);
-        }
-        let depth = world.tree.borrow().depth(node) as usize;
-        let table = lua
-            .create_table_with_capacity(depth, 0)
-            .map_err(host_error)?;
-        self.move_table(lua, world, &table, crate::situation::ROOT, 0, node)?;
-        Ok(table)
-    }
-
-    /// Moves a situation table that stands for `from` (with `len` entries) to `node`; its
-    /// length there.
-    fn move_table(
-        &self,
-        lua: &Lua,
-        world: &World,
-        table: &Table,
-        from: NodeId,
-        len: usize,
-        node: NodeId,
-    ) -> Result<usize> {
-        let (keep, path) = {
-            let tree = world.tree.borrow();
-            // A table moved off a dropped node (`forget_from`) still holds its entries.
-            if from == node && len == tree.depth(node) as usize {
-                return Ok(len);
-            }
-            let common = tree.common_ancestor(from, node);
-            (tree.depth(common) as usize, tree.path_down(common, node))
-        };
-        self.fill(lua, world, table, keep, len, &path)?;
-        Ok(keep + path.len())
-    }
-
-    /// Drops the entries of a situation table after `keep` (of `len`) and appends a new
-    /// `{name, args}` for each node of `path` (`raw_lua::move_situation`).
-    fn fill(
-        &self,
-        lua: &Lua,
-        world: &World,
-        table: &Table,
-        keep: usize,
-        len: usize,
-        path: &[NodeId],
-    ) -> Result<()> {
-        // Copied out of the tree, so that no borrow of it is held while Lua runs (inline for
-        // the few actions and arguments of a usual move).
-        let mut names: SmallVec<[(StrId, usize); 4]> = SmallVec::with_capacity(path.len());
-        let mut terms: SmallVec<[Term; 8]> = SmallVec::new();
-        {
-            let tree = world.tree.borrow();
-            for n in path {
-                let (action, args) = tree.action(*n);
-                names.push((world.domain.actions[action as usize].name, args.len()));
-                terms.extend_from_slice(args);
-            }
-        }
-        let interner = world.interner.borrow();
-        raw_lua::move_situation(lua, table, keep, len, &names, &terms, &interner)
-            .map_err(host_error)
-    }
-
-    /// A pooled situation table moved to `node` and pinned; its index in the pool.
-    fn pin_situation(&self, lua: &Lua, world: &World, node: NodeId) -> Result<usize> {
-        let index = {
-            let mut sits = self.sits.borrow_mut();
-            match sits.iter().position(|sit| sit.pinned == 0) {
-                Some(i) => i,
-                None => {
-                    // Room for the situation to grow without the table being resized at
-                    // every new length (each resize of its list part counts its keys).
-                    let depth = world.tree.borrow().depth(node) as usize;
-                    let table = lua
-                        .create_table_with_capacity(depth.max(SIT_ROOM), 0)
-                        .map_err(host_error)?;
-                    sits.push(SitTable {
-                        table,
-                        node: crate::situation::ROOT,
-                        len: 0,
-                        pinned: 0,
-                    });
-                    sits.len() - 1
-                }
-            }
-        };
-        let (table, from, len) = {
-            let mut sits = self.sits.borrow_mut();
-            let sit = &mut sits[index];
-            sit.pinned += 1;
-            (sit.table.clone(), sit.node, sit.len)
-        };
-        let len = self.move_table(lua, world, &table, from, len, node)?;
-        let mut sits = self.sits.borrow_mut();
-        sits[index].node = node;
-        sits[index].len = len;
-        Ok(index)
     }
 
     /// Marks an axiom call as running until the guard drops: the axiom depth, the env its
@@ -476,26 +282,6 @@ impl LuaHost {
             envs.push(env);
         }
         Ok(CallGuard { host: self, sit })
-    }
-
-    /// Makes sure the Lua strings of `args` can be pushed: those of the first [`MAX_CACHED`]
-    /// ids are cached (made now if missing); the others are made now and returned, in order.
-    fn strings_of(&self, lua: &Lua, world: &World, args: &[Term]) -> Result<Vec<LuaString>> {
-        let mut uncached = Vec::new();
-        for term in args {
-            let Term::Str(id) = *term else { continue };
-            let index = id.0 as usize;
-            let cached = matches!(self.cache_of(index).borrow().get(index), Some(Some(_)));
-            if cached {
-                continue;
-            }
-            if let Value::String(s) = self.value_of(lua, world, *term)? {
-                if id.0 as usize >= MAX_CACHED {
-                    uncached.push(s);
-                }
-            }
-        }
-        Ok(uncached)
     }
 
     /// Calls axiom `axiom` with the terms `args`, then `prev` (if any), then the situation
@@ -835,12 +621,8 @@ const FAST_READ: bool = cfg!(feature = "luajit");
 const FAST_READ_MIN: usize = 16;
 
 /// How many fluents' values one host keeps as Lua lists (`LuaHost::kept`), within the
-/// references Lua 5.1 and LuaJIT allow (with [`MAX_CACHED`] strings).
+/// references Lua 5.1 and LuaJIT allow (with [`strings::MAX_CACHED`] strings).
 const MAX_KEPT: usize = 256;
-
-/// How many strings one host keeps references to (the first ids): Lua
-/// 5.1 and LuaJIT cap the references a C function may hold at about 8000.
-const MAX_CACHED: usize = 1024;
 
 /// The message for a value [`raw_lua::flatten`] rejected (`code` says what is wrong).
 fn value_error(where_: &str, code: &str, i: i64, j: i64, got: &str, arity: usize) -> Error {
