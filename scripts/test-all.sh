@@ -9,7 +9,8 @@
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit, and
 #     on native under luajit -joff.
-#  4. `luarocks make` into a scratch tree, and the installed module loaded from it.
+#  4. examples/control_loop.lua on each stock host, on both backends, against its expected
+#     output; `luarocks make` into a scratch tree, and the installed module loaded from it.
 #  5. The benchmarks' smoke run: every workload at a small size, results checked, no timing;
 #     and benches/goals.sh, which reads a cross.sh table against the goals, on made-up tables.
 #  6. A short run of the lowering fuzz target (scripts/fuzz-smoke.sh), when cargo-fuzz is there.
@@ -79,6 +80,23 @@ if command -v luajit >/dev/null 2>&1; then
 else
   skip "luajit -joff (Debian package luajit)"
 fi
+
+# The control-loop example (a robot's loop: plan, act, take in an event, plan again) on each
+# stock host, with the module and with the reference, against what it must print.
+section "examples/control_loop.lua on stock interpreters"
+for interp in lua5.1 lua5.4 luajit; do
+  if ! command -v "$interp" >/dev/null 2>&1; then skip "$interp for examples/control_loop.lua"; continue; fi
+  case "$interp" in lua5.1) dir=lua51 ;; lua5.4) dir=lua54 ;; luajit) dir=luajit ;; esac
+  for impl in native reference; do
+    if [ "$impl" = native ]; then setup="package.cpath = 'target/modules/$dir/?.so;' .. package.cpath"
+    else setup="package.path = 'lua/?.lua;' .. package.path"; fi
+    if ! diff <("$interp" -e "$setup" examples/control_loop.lua 2>&1) examples/control_loop.expected; then
+      echo "test-all: examples/control_loop.lua on $interp ($impl) printed the above, not examples/control_loop.expected" >&2
+      exit 1
+    fi
+    echo "examples/control_loop.lua: $interp, $impl: as expected"
+  done
+done
 
 if command -v luarocks >/dev/null 2>&1; then
   section "luarocks make into a scratch tree"

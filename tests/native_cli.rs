@@ -1,5 +1,6 @@
 //! The command-line program: the paper's elevator file prints the paper's trace on both
-//! backends; errors exit non-zero with a message.
+//! backends, the control-loop example replans after its event on both; errors exit non-zero
+//! with a message.
 
 use std::process::Command;
 
@@ -36,6 +37,28 @@ fn run_prints_the_elevator_trace_on_both_backends() {
             lines.next().is_some_and(|l| l.starts_with("time: ")),
             "{backend}"
         );
+    }
+}
+
+/// `examples/control_loop.expected`, what `examples/control_loop.lua` prints: the plan from S0
+/// (the paper's trace), the first four actions performed (floor 3 served), then `push(1)`,
+/// after which the buttons still on are 5 and 1, in that order (`on.push` appends): from floor
+/// 3, `while some n on(n)` serves 5 (up), then 1 (down), then parks at 0. Worked out from SPEC
+/// §14's program, not taken from a run; `scripts/test-all.sh` compares the stock hosts' output
+/// with the same file.
+const CONTROL_LOOP: &str = include_str!("../examples/control_loop.expected");
+
+#[test]
+fn the_control_loop_example_replans_after_its_event_on_both_backends() {
+    for backend in ["native", "reference"] {
+        let out = golog(&["examples/control_loop.lua", "--backend", backend]);
+        assert!(
+            out.status.success(),
+            "{backend}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(stdout, CONTROL_LOOP, "{backend}");
     }
 }
 
