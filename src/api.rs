@@ -30,7 +30,7 @@ use crate::world::{Spare, World};
 /// side calls.
 const WRAPPERS: &str = include_str!("api.lua");
 
-fn shared(lua: &Lua) -> Rc<Shared> {
+pub(crate) fn shared(lua: &Lua) -> Rc<Shared> {
     if let Some(shared) = lua.app_data_ref::<Rc<Shared>>() {
         return shared.clone();
     }

@@ -4,10 +4,10 @@
 //! robot's control loop calls `Do` with the same program and domain over and over. A call
 //! lowers with a [`crate::read_log::Recording`] active; the reads it made (with what each saw) are
 //! kept as a flat Lua list, next to the lowered program and domain, under the program table
-//! and env of the call. The next call with the same program table and env replays the reads:
-//! when each read gives again what it gave (raw equality, the same number subtype, the same
-//! sign of zero), the lowering would be the same, and it is reused; otherwise the call lowers
-//! afresh. See `Check` for how the reads are replayed on each host.
+//! and env of the call. The next call with the same program table and env, or with a new
+//! table that is a copy of that program (`copied_entry`), replays the reads: when each read
+//! gives again what it gave (raw equality, the same number subtype, the same sign of zero),
+//! the lowering would be the same, and it is reused; otherwise the call lowers afresh. See `Check` for how the reads are replayed on each host.
 //!
 //! In: the reads of one lowering and its result. Out: that result again, or nothing. A
 //! table-valued `initially` is not part of what is reused: its contents are read again at
@@ -26,7 +26,7 @@ use crate::domain::{Domain, Initially};
 use crate::error::Result;
 use crate::lower::initial_value;
 use crate::lua_host::{host_error as host, BaseStrings, Helpers};
-use crate::raw_lua::{reads_unchanged, value_is, CheckStep, Expected};
+use crate::raw_lua::{reads_unchanged, same_program, value_is, CheckStep, Expected};
 use crate::read_log::{Key, Read};
 use crate::term::{identical, Interner, Term};
 use crate::world::Spare;
@@ -91,7 +91,8 @@ pub struct LoweringCache {
 
 impl LoweringCache {
     /// The kept lowering of `program` in `env`, if nothing it read has changed; its
-    /// table-valued `initially` values are read again.
+    /// table-valued `initially` values are read again. `program` is the table of an entry, or
+    /// a copy of one (`copied_entry`).
     pub fn find(
         &self,
         lua: &Lua,
@@ -99,23 +100,23 @@ impl LoweringCache {
         program: &Table,
         env: &Table,
     ) -> Result<Option<Lowered>> {
-        let (index, native) = {
+        let (index, copy_of) = match self.position(program, env) {
+            Some(index) => (index, None),
+            None => match self.copied_entry(lua, program, env) {
+                Some((index, old)) => (index, Some(old)),
+                None => return Ok(None),
+            },
+        };
+        let native = {
             let entries = self.entries.borrow();
-            let Some(index) = entries.iter().position(|e| {
-                e.program.to_pointer() == program.to_pointer()
-                    && e.env.to_pointer() == env.to_pointer()
-            }) else {
-                return Ok(None);
-            };
             let entry = &entries[index];
             // No Lua code runs in the native replay: the borrow may be held.
-            let native = match &entry.check {
+            match &entry.check {
                 Check::Native(steps) => reads_unchanged(lua, &entry.reads, env, steps),
                 Check::Loop => None,
-            };
-            (index, native)
+            }
         };
-        let same = match native {
+        let unchanged = match native {
             Some(same) => same,
             None => {
                 // The loop may run env's metamethods, which may call back into golog: no
@@ -124,12 +125,24 @@ impl LoweringCache {
                 helpers.unchanged.call((reads, env.clone())).map_err(host)?
             }
         };
+        // Env's metamethods, which the loop may have run, could have changed the copy since it
+        // was compared: it is compared again then.
+        let still_a_copy = match &copy_of {
+            Some(old) if unchanged && env.metatable().is_some() => {
+                same_program(lua, old, program) == Some(true)
+            }
+            _ => true,
+        };
+        let kept = copy_of.as_ref().unwrap_or(program);
         let mut entries = self.entries.borrow_mut();
-        if index >= entries.len() || entries[index].program.to_pointer() != program.to_pointer() {
+        if index >= entries.len() || entries[index].program.to_pointer() != kept.to_pointer() {
             return Ok(None);
         }
-        if !same {
+        if !unchanged {
             entries.remove(index);
+            return Ok(None);
+        }
+        if !still_a_copy {
             return Ok(None);
         }
         let entry = entries.remove(index);
@@ -137,6 +150,29 @@ impl LoweringCache {
         entries.insert(0, entry);
         drop(entries);
         Ok(Some(self.reread_values(lua, lowered)?))
+    }
+
+    /// The entry kept for this very program table and env.
+    fn position(&self, program: &Table, env: &Table) -> Option<usize> {
+        self.entries.borrow().iter().position(|e| {
+            e.program.to_pointer() == program.to_pointer() && e.env.to_pointer() == env.to_pointer()
+        })
+    }
+
+    /// An entry for env whose program `program` is a copy of (`raw_lua::same_program`):
+    /// its index and that program. A control loop that writes its program in each call of
+    /// `Do` (`Do({{"proc_control"}}, s)`) gives a new table every time. The entry's reads are
+    /// then checked as for its own program: they include the reads of that program's tables,
+    /// and the copy holds what those hold, shared in the same places (the lowering lowers a
+    /// table shared within the program once, and names each statement by its first path).
+    fn copied_entry(&self, lua: &Lua, program: &Table, env: &Table) -> Option<(usize, Table)> {
+        let entries = self.entries.borrow();
+        // No Lua code runs in the comparison: the borrow may be held.
+        let found = entries.iter().position(|e| {
+            e.env.to_pointer() == env.to_pointer()
+                && same_program(lua, &e.program, program) == Some(true)
+        });
+        found.map(|i| (i, entries[i].program.clone()))
     }
 
     /// Keeps a lowering made with the given reads.
@@ -384,5 +420,49 @@ fn expected(value: &Value, kind: i64) -> Expected {
         Value::UserData(_) => object(ffi::LUA_TUSERDATA),
         Value::LightUserData(p) => Expected::Object(ffi::LUA_TLIGHTUSERDATA, p.0 as usize),
         _ => Expected::Never,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use mlua::{Lua, Table};
+
+    /// The paper's elevator, lowered once for `first`; then `find` with other tables.
+    fn found(program: &str) -> bool {
+        let lua = Lua::new();
+        crate::api::register(&lua).expect("register");
+        lua.load(include_str!("../examples/elevator.lua"))
+            .exec()
+            .expect("domain");
+        lua.load("first = {{'proc_control'}}; Do(first, {})")
+            .exec()
+            .expect("first call");
+        let shared = crate::api::shared(&lua);
+        let helpers = shared.helpers(&lua).expect("helpers");
+        let table: Table = lua.load(program).eval().expect("program");
+        shared
+            .lowerings
+            .find(&lua, &helpers, &table, &lua.globals())
+            .expect("find")
+            .is_some()
+    }
+
+    #[test]
+    fn the_same_table_and_a_copy_of_it_find_the_lowering() {
+        assert!(found("return first"));
+        assert!(found("return {{'proc_control'}}"));
+    }
+
+    #[test]
+    fn another_program_or_the_same_one_shared_otherwise_does_not() {
+        assert!(!found("return {{'proc_park'}}"));
+        assert!(!found("return {{'proc_control'}, {'proc_park'}}"));
+        assert!(!found("return {{'proc_control', {}}}"));
+        assert!(!found("local a = {'proc_control'}; return {a, a}"));
+    }
+
+    #[test]
+    fn a_copy_does_not_once_the_domain_changed() {
+        assert!(!found("proc_park[2] = {}; return {{'proc_control'}}"));
     }
 }

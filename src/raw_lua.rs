@@ -47,10 +47,12 @@ mod value;
 
 #[cfg(test)]
 mod fast_read_tests;
+#[cfg(test)]
+mod same_program_tests;
 
 pub use atom::atom_query;
 pub use build::{move_situation, new_list, new_tuple_list};
-pub use check::{reads_unchanged, value_is, CheckStep, Expected};
+pub use check::{reads_unchanged, same_program, value_is, CheckStep, Expected};
 pub use retract::retract_function;
 pub use value::{flatten, BadValue, Fast, Given, Ours, ReadValue, Room};
 

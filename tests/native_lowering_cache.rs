@@ -337,3 +337,190 @@ fn a_search_keeps_its_own_new_strings_while_another_reuses_the_lowering() -> mlu
     );
     Ok(())
 }
+
+/// A program written anew in each call (`Do({{"proc_control"}}, {})`, a control loop's usual
+/// way) is compared with the program a kept lowering was made for (lowering_cache.rs,
+/// `copied_entry`): a copy reuses that lowering, anything else lowers afresh. Each case calls
+/// `Do` with a first program, then with a second, a new table; the second call's outcome (with
+/// `max_steps` where a case needs the path of a statement in the error) must be what a fresh
+/// state gives for it.
+struct CopyCase {
+    name: &'static str,
+    /// Defines `first` and `second` (functions making the programs) and `opts`.
+    programs: &'static str,
+    /// Run between the two calls.
+    between: &'static str,
+}
+
+const COPY_CASES: &[CopyCase] = &[
+    CopyCase {
+        name: "the same program, a new table",
+        programs: "function first() return {{'proc_control'}} end; second = first",
+        between: "",
+    },
+    CopyCase {
+        name: "another procedure",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'proc_park'}} end",
+        between: "",
+    },
+    CopyCase {
+        name: "an argument deep inside",
+        programs: "function first() return {{'proc_serve', {'5'}}} end
+                   function second() return {{'proc_serve', {'3'}}} end",
+        between: "",
+    },
+    CopyCase {
+        name: "zero and minus zero",
+        // Minus zero made at run time: Lua 5.1 folds the constant -0.0 into 0.
+        programs: "local zero = 0.0
+                   function first() return {{'proc_goFloor', {zero}}} end
+                   function second() return {{'proc_goFloor', {-zero}}} end",
+        between: "",
+    },
+    CopyCase {
+        name: "a single statement instead of a list of one",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {'proc_control'} end",
+        between: "",
+    },
+    CopyCase {
+        name: "an integer and a float",
+        programs: "function first() return {{'proc_goFloor', {5}}} end
+                   function second() return {{'proc_goFloor', {5.0}}} end",
+        between: "",
+    },
+    CopyCase {
+        name: "a statement more",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'proc_control'}, {'open'}} end",
+        between: "",
+    },
+    CopyCase {
+        name: "a key besides the list",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'proc_control'}, x = 1} end",
+        between: "",
+    },
+    CopyCase {
+        name: "a metatable on the new table",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return setmetatable({{'proc_control'}}, {}) end",
+        between: "",
+    },
+    CopyCase {
+        name: "the first shares a statement, the copy has two",
+        programs: "function first() local a = {'open'}; return {a, {'close'}, a} end
+                   function second() return {{'open'}, {'close'}, {'open'}} end
+                   opts = {max_steps = 2}",
+        between: "",
+    },
+    CopyCase {
+        name: "the first has two statements, the copy shares one",
+        programs: "function first() return {{'open'}, {'close'}, {'open'}} end
+                   function second() local a = {'open'}; return {a, {'close'}, a} end
+                   opts = {max_steps = 2}",
+        between: "",
+    },
+    CopyCase {
+        name: "the program holds a procedure body's statement",
+        programs: "function first() return {proc_serve[2][3], {'close'}} end
+                   function second() return {{'open', {}}, {'close'}} end
+                   opts = {max_steps = 0}",
+        between: "",
+    },
+    CopyCase {
+        name: "env's __index changes the copy while the reads are checked",
+        programs: "opts = {env = setmetatable({}, {__index = function(_, k)
+                     if k == 'D_act' and armed then prog_now[1][1] = 'proc_park' end
+                     return _G[k]
+                   end})}
+                   function first() return {{'proc_control'}} end
+                   function second() prog_now = {{'proc_control'}}; armed = true; return prog_now end",
+        between: "",
+    },
+    CopyCase {
+        name: "a procedure changed between the calls",
+        programs: "function first() return {{'proc_control'}} end; second = first",
+        between: "proc_serve[2][4] = nil",
+    },
+    CopyCase {
+        name: "the first program changed after its call into the second",
+        programs: "kept = {{'proc_park'}}; function first() return kept end
+                   function second() return {{'proc_control'}} end",
+        between: "kept[1][1] = 'proc_control'",
+    },
+];
+
+/// Runs `Do(program(), {}, opts)`: the trace and failure flag, or the error message.
+const COPY_OUTCOME: &str = r#"
+function outcome_of(program)
+  local ok, s, failure = pcall(Do, program(), {}, opts)
+  if not ok then return "error: " .. tostring(s) end
+  return trace(s) .. (failure and " [failure]" or "")
+end
+"#;
+
+fn copy_state(env_setup: &str, case: &CopyCase) -> mlua::Result<mlua::Lua> {
+    let lua = elevator()?;
+    lua.load(TRACE).exec()?;
+    lua.load(COPY_OUTCOME).exec()?;
+    lua.load(env_setup).exec()?;
+    lua.load(case.programs).exec()?;
+    Ok(lua)
+}
+
+fn run_copy_cases(env_setup: &str, cases: &[CopyCase]) -> mlua::Result<()> {
+    let mut failures = Vec::new();
+    for case in cases {
+        let cached = copy_state(env_setup, case)?;
+        let _: String = eval(&cached, "return outcome_of(first)")?;
+        cached.load(case.between).exec()?;
+        let after: String = eval(&cached, "return outcome_of(second)")?;
+
+        let fresh = copy_state(env_setup, case)?;
+        fresh.load(case.between).exec()?;
+        let expected: String = eval(&fresh, "return outcome_of(second)")?;
+        if after != expected {
+            failures.push(format!(
+                "{}: got {after:?}, a fresh state gives {expected:?}",
+                case.name
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    Ok(())
+}
+
+#[test]
+fn a_new_program_table_each_call_is_lowered_as_a_fresh_state_would() -> mlua::Result<()> {
+    run_copy_cases("", COPY_CASES)
+}
+
+#[test]
+fn a_new_program_table_each_call_when_env_has_a_metatable() -> mlua::Result<()> {
+    run_copy_cases(
+        "setmetatable(_G, {__index = function() return nil end})",
+        COPY_CASES,
+    )
+}
+
+/// A program that is a DAG of depth 40 (41 tables, 2^40 paths: SPEC §15 rule 3), written anew
+/// with the same sharing: the copy is compared table by table, each pair once (compared path
+/// by path, this test would not end).
+#[test]
+fn a_new_dag_program_is_compared_table_by_table() -> mlua::Result<()> {
+    run_copy_cases(
+        "",
+        &[CopyCase {
+            name: "a shared DAG of depth 40, copied with the same sharing",
+            programs: "function first()
+                         local dag = {{'open'}}
+                         for _ = 1, 40 do dag = {dag, dag} end
+                         return {{'#', {{'?', {'currentFloor', {'9'}}}, dag}, {'close'}}}
+                       end
+                       second = first",
+            between: "",
+        }],
+    )
+}

@@ -3,18 +3,23 @@
 -- each batch's time printed: how much one process's speed moves while nothing in it changes
 -- (benches/README.md, Figures, "the machine's phases").
 --
---   lua5.4 benches/lua/do_batches.lua [BATCHES [MODULE_DIR]]   # defaults: 40, target/modules/<host>
+--   lua5.4 benches/lua/do_batches.lua [BATCHES [MODULE_DIR [fresh]]]   # defaults: 40, target/modules/<host> (also for "")
 --
+-- With `fresh`, each call writes its program anew, `Do({{"proc_control"}}, {})`, as a control
+-- loop often does, instead of passing the workload's one program table.
 -- Out: one line per run, `host=H batches=B ms=T1,T2,...` (each batch's os.clock() time, CPU
 -- time, in milliseconds: one batch is 1000 calls, so its milliseconds are the microseconds of
 -- one call), then `result=ok fastest=... median=... slowest=...`. One call's trace per batch is
 -- checked against the paper's, outside the clock; a wrong one exits 1 (benches/smoke.sh runs
 -- one batch on each host).
 local batches = tonumber(arg[1] or "40")
-assert(batches and batches >= 1, "usage: do_batches.lua [BATCHES [MODULE_DIR]]")
+assert(batches and batches >= 1, "usage: do_batches.lua [BATCHES [MODULE_DIR [fresh]]]")
+local fresh = arg[3] == "fresh"
+assert(fresh or arg[3] == nil, "do_batches.lua: the third argument is `fresh` or nothing")
 
 local host = type(jit) == "table" and "luajit" or ("lua" .. _VERSION:gsub("%D", ""))
-package.cpath = (arg[2] or ("target/modules/" .. host)) .. "/?.so;" .. package.cpath
+local dir = (arg[2] and arg[2] ~= "") and arg[2] or ("target/modules/" .. host)
+package.cpath = dir .. "/?.so;" .. package.cpath
 GOLOG_BENCH_F = 1
 local w = dofile("benches/workloads/paper_elevator.lua")
 local golog = require "golog"
@@ -31,9 +36,15 @@ local function trace(s)
 end
 
 local program, times = w.program, {}
+assert(#program == 1 and program[1][1] == "proc_control" and #program[1] == 1,
+  "do_batches.lua: the workload's program is not {{\"proc_control\"}}")
 for b = 1, batches do
   local start = os.clock()
-  for _ = 1, 1000 do Do(program, {}) end
+  if fresh then
+    for _ = 1, 1000 do Do({{"proc_control"}}, {}) end
+  else
+    for _ = 1, 1000 do Do(program, {}) end
+  end
   times[b] = (os.clock() - start) * 1000
   local s, failed = Do(program, {})
   if failed or trace(s) ~= w.first then
@@ -44,7 +55,8 @@ end
 
 local shown = {}
 for b = 1, batches do shown[b] = string.format("%.1f", times[b]) end
-print(string.format("host=%s batches=%d ms=%s", host, batches, table.concat(shown, ",")))
+print(string.format("host=%s batches=%d program=%s ms=%s", host, batches,
+  fresh and "fresh" or "same", table.concat(shown, ",")))
 table.sort(times)
 print(string.format("result=ok fastest=%.1f median=%.1f slowest=%.1f", times[1],
   times[math.floor((batches + 1) / 2)], times[batches]))

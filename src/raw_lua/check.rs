@@ -232,3 +232,157 @@ pub fn value_is(
         }
     })
 }
+
+/// Whether `new` is a copy of the program `old` (`lowering_cache.rs`, `copied_entry`: a
+/// control loop that writes its program in each call of `Do`): the same keys, values
+/// raw-equal (numbers the same term: the same subtype, the same sign of zero), and the same
+/// tables shared in the same places, that is a one-to-one pairing of the tables reached from
+/// each (metatables do not count: the lowering reads raw). `None` when it cannot tell, and
+/// `new` is not taken for a copy: the stack has no room, or `old` holds more keys than a kept
+/// lowering can have read (`read_log::MAX_READS`).
+pub fn same_program(lua: &Lua, old: &Table, new: &Table) -> Option<bool> {
+    lua.exec_raw_lua(|raw| {
+        let state = raw.state();
+        // SAFETY: room is made for the two work slots and the first pair (lua_checkstack
+        // fails without raising), and before every push in `programs_alike`; the pushes are
+        // of existing values, and the stack is restored before returning. `programs_alike`
+        // cannot raise (see there).
+        unsafe {
+            let top = ffi::lua_gettop(state);
+            if ffi::lua_checkstack(state, 4) == 0 {
+                return None;
+            }
+            ffi::lua_pushnil(state);
+            ffi::lua_pushnil(state);
+            if raw.push(old).is_err() || raw.push(new).is_err() {
+                ffi::lua_settop(state, top);
+                return None;
+            }
+            let alike = programs_alike(state, top + 1);
+            ffi::lua_settop(state, top);
+            alike
+        }
+    })
+}
+
+/// The tables paired so far by [`programs_alike`], by address, each way: a list while short
+/// (a program is usually a call or two), then maps.
+#[derive(Default)]
+struct Pairing {
+    list: Vec<(usize, usize)>,
+    maps: Option<(ahash::AHashMap<usize, usize>, ahash::AHashMap<usize, usize>)>,
+}
+
+/// How many pairs [`Pairing`] keeps in its list before it makes its maps.
+const PAIRING_LIST: usize = 32;
+
+impl Pairing {
+    /// Pairs `old` with `new`: `Some(true)` when they are paired already, `Some(false)` when
+    /// they are new to each other (now paired), `None` when either is paired with another.
+    fn pair(&mut self, old: usize, new: usize) -> Option<bool> {
+        let (of_old, of_new) = match &self.maps {
+            Some((by_old, by_new)) => (by_old.get(&old).copied(), by_new.get(&new).copied()),
+            None => (
+                self.list.iter().find(|p| p.0 == old).map(|p| p.1),
+                self.list.iter().find(|p| p.1 == new).map(|p| p.0),
+            ),
+        };
+        match (of_old, of_new) {
+            (Some(n), Some(o)) if n == new && o == old => return Some(true),
+            (None, None) => {}
+            _ => return None,
+        }
+        match &mut self.maps {
+            Some((by_old, by_new)) => {
+                by_old.insert(old, new);
+                by_new.insert(new, old);
+            }
+            None => {
+                self.list.push((old, new));
+                if self.list.len() > PAIRING_LIST {
+                    let by_old = self.list.iter().copied().collect();
+                    let by_new = self.list.iter().map(|&(o, n)| (n, o)).collect();
+                    self.maps = Some((by_old, by_new));
+                }
+            }
+        }
+        Some(false)
+    }
+}
+
+/// [`same_program`] with two work slots at `work` and `work + 1` and the first pair, the two
+/// programs, above them (the top). Pairs waiting to be compared are kept on the stack above
+/// the work slots; each is moved into the work slots, paired, and walked with `lua_next`,
+/// its child tables' pairs pushed below the walk's key.
+///
+/// # Safety
+/// `state` is a valid Lua state laid out as above. Only raw reads (`lua_next` over a table
+/// that is not modified, with the keys it gave; `lua_rawget`), type queries, `lua_topointer`,
+/// `lua_rawequal`, `lua_to*` on numbers and moves of values on the stack are made, after room
+/// is made for each push: none can raise an error.
+unsafe fn programs_alike(state: *mut ffi::lua_State, work: c_int) -> Option<bool> {
+    let (w_old, w_new) = (work, work + 1);
+    let mut pairing = Pairing::default();
+    // A kept program was lowered with at most MAX_READS reads, one at least per key it used:
+    // past that many keys the old program holds more than its lowering read (a large table
+    // hanging off a key the lowering ignores, say), and a new lowering is the cheaper way.
+    let mut budget = crate::read_log::MAX_READS;
+    while ffi::lua_gettop(state) > w_new {
+        ffi::lua_replace(state, w_new);
+        ffi::lua_replace(state, w_old);
+        let paired = pairing.pair(
+            ffi::lua_topointer(state, w_old) as usize,
+            ffi::lua_topointer(state, w_new) as usize,
+        );
+        match paired {
+            None => return Some(false),
+            Some(true) => continue,
+            Some(false) => {}
+        }
+        let mut keys = 0usize;
+        ffi::lua_pushnil(state);
+        while ffi::lua_next(state, w_old) != 0 {
+            keys += 1;
+            budget = budget.checked_sub(1)?;
+            // [pending.., key, old value]: the new table's value for the key, on top.
+            if ffi::lua_checkstack(state, 3) == 0 {
+                return None;
+            }
+            ffi::lua_pushvalue(state, -2);
+            ffi::lua_rawget(state, w_new);
+            let (kind_old, kind_new) = (ffi::lua_type(state, -2), ffi::lua_type(state, -1));
+            if kind_old != kind_new {
+                return Some(false);
+            }
+            if kind_old == ffi::LUA_TTABLE {
+                // [pending.., old value, new value, key]: a pair more, the key on top again.
+                ffi::lua_insert(state, -3);
+                ffi::lua_insert(state, -3);
+                continue;
+            }
+            let same = if kind_old == ffi::LUA_TNUMBER {
+                match (number_at(state, -2), number_at(state, -1)) {
+                    (Some(a), Some(b)) => a.identical(&b),
+                    _ => false,
+                }
+            } else {
+                ffi::lua_rawequal(state, -2, -1) != 0
+            };
+            if !same {
+                return Some(false);
+            }
+            ffi::lua_settop(state, -3); // keeps the key
+        }
+        ffi::lua_pushnil(state);
+        while ffi::lua_next(state, w_new) != 0 {
+            ffi::lua_settop(state, -2);
+            if keys == 0 {
+                return Some(false); // a key the old table does not have
+            }
+            keys -= 1;
+        }
+        // Every key of the old table is in the new one (a missing one read nil, another
+        // kind); the new one has no other key.
+    }
+    Some(true)
+}
