@@ -403,6 +403,12 @@ const COPY_CASES: &[CopyCase] = &[
         between: "",
     },
     CopyCase {
+        name: "a cycle in the new table",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() local t = {{'proc_control'}}; t[1][2] = t; return t end",
+        between: "",
+    },
+    CopyCase {
         name: "a metatable on the new table",
         programs: "function first() return {{'proc_control'}} end
                    function second() return setmetatable({{'proc_control'}}, {}) end",
