@@ -26,7 +26,7 @@ use crate::domain::{Domain, Initially};
 use crate::error::Result;
 use crate::lower::initial_value;
 use crate::lua_host::{host_error as host, BaseStrings, Helpers};
-use crate::raw_lua::{reads_unchanged, same_program, value_is, CheckStep, Expected};
+use crate::raw_lua::{fill_list, reads_unchanged, same_program, value_is, CheckStep, Expected};
 use crate::read_log::{Key, Read};
 use crate::term::{identical, Interner, Term};
 use crate::world::Spare;
@@ -353,52 +353,54 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
         }
     }
     let size = 1 + envs.len() * 2 + groups.iter().map(|g| 4 + g.gets.len() * 3).sum::<usize>();
-    let list = lua.create_table_with_capacity(size, 1).map_err(host)?;
+    let mut values: Vec<Value> = Vec::with_capacity(size);
     let mut steps = Vec::with_capacity(size);
-    let mut n = 0usize;
-    // Pushes a value and gives its slot (at most a few thousand: MAX_READS reads).
-    let mut push = |v: Value| -> Result<c_int> {
-        n += 1;
-        list.raw_set(n, v).map_err(host)?;
-        Ok(n as c_int)
+    // Keeps a value for the list and gives its slot (at most a few thousand: MAX_READS reads).
+    let mut push = |v: Value| -> c_int {
+        values.push(v);
+        values.len() as c_int
     };
     let count_or_false = |c: Option<usize>| match c {
         Some(c) => Value::Integer(c as i64),
         None => Value::Boolean(false),
     };
-    push(Value::Integer(envs.len() as i64))?;
+    push(Value::Integer(envs.len() as i64));
     for (name, value) in envs {
-        let slot = push(Value::String(lua.create_string(&name).map_err(host)?))?;
+        let slot = push(Value::String(lua.create_string(&name).map_err(host)?));
         steps.push(CheckStep::Env(slot, expected(&value, 1)));
-        push(value)?;
+        push(value);
     }
     for g in groups {
-        steps.push(CheckStep::Table(push(Value::Table(g.table))?));
+        steps.push(CheckStep::Table(push(Value::Table(g.table))));
         if let Some(len) = g.len {
             steps.push(CheckStep::Len(len));
         }
         if let Some(count) = g.count {
             steps.push(CheckStep::Count(count));
         }
-        push(count_or_false(g.len))?;
-        push(count_or_false(g.count))?;
-        push(Value::Integer(g.gets.len() as i64))?;
+        push(count_or_false(g.len));
+        push(count_or_false(g.count));
+        push(Value::Integer(g.gets.len() as i64));
         for (key, kind, value) in g.gets {
             let expected = expected(&value, kind);
             let index = match key {
                 Value::Integer(i) => c_int::try_from(i).ok().filter(|&i| i >= 1),
                 _ => None,
             };
-            let slot = push(key)?;
+            let slot = push(key);
             steps.push(match index {
                 Some(i) => CheckStep::Index(i, expected),
                 None => CheckStep::Key(slot, expected),
             });
-            push(Value::Integer(kind))?;
-            push(value)?;
+            push(Value::Integer(kind));
+            push(value);
         }
     }
-    list.raw_set("n", n).map_err(host)?;
+    let list = lua
+        .create_table_with_capacity(values.len(), 1)
+        .map_err(host)?;
+    fill_list(lua, &list, &values).map_err(host)?;
+    list.raw_set("n", values.len()).map_err(host)?;
     Ok((list, steps))
 }
 

@@ -146,3 +146,37 @@ pub fn move_situation(
     }
     Ok(())
 }
+
+/// Writes `values` at `1..=n` of `list`, a table made with room for at least `n` elements in
+/// its list part (`Lua::create_table_with_capacity`): the lowering cache's reads list, some
+/// hundreds of values. Writes into that room allocate nothing, so no protected call is needed
+/// for each, as mlua's `Table::raw_set` makes one: it took 450 instructions per value, the
+/// lowering cache's keeping of a new lowering 52 % of a call that lowers (benches/README.md,
+/// "Where the time goes").
+pub fn fill_list(lua: &Lua, list: &Table, values: &[Value]) -> mlua::Result<()> {
+    lua.exec_raw_lua(|raw| {
+        let state = raw.state();
+        // SAFETY: room is made for the list and one value (lua_checkstack fails without
+        // raising); the pushes are of existing values (a handle's value moved from mlua's
+        // reference thread, or a number, boolean or nil), which allocate nothing, and
+        // lua_rawseti at an index within the list part's room only stores (a write barrier,
+        // no allocation, no metamethod), so nothing can raise; the stack is restored on every
+        // path.
+        unsafe {
+            let top = ffi::lua_gettop(state);
+            if ffi::lua_checkstack(state, 2) == 0 {
+                return Err(mlua::Error::StackError);
+            }
+            raw.push(list)?;
+            for (i, value) in values.iter().enumerate() {
+                if let Err(e) = raw.push(value) {
+                    ffi::lua_settop(state, top);
+                    return Err(e);
+                }
+                ffi::lua_rawseti(state, -2, (i + 1) as ffi::lua_Integer);
+            }
+            ffi::lua_settop(state, top);
+            Ok(())
+        }
+    })
+}
