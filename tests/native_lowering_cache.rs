@@ -10,11 +10,13 @@
 mod native_common;
 use native_common::*;
 
-/// Runs `Do(prog, {})`, giving the trace (each argument with its type and, on Lua 5.4,
-/// number subtype) and failure flag, or the error message.
+/// `outcome_of(program, opts)` runs `Do(program, {}, opts)`, giving the trace (each argument
+/// with its type and, on Lua 5.4, number subtype) and failure flag, or the error message;
+/// `outcome()` is that of `prog`.
 const OUTCOME: &str = r#"
-function outcome()
-  local ok, s, failure = pcall(Do, prog, {})
+function outcome() return outcome_of(prog) end
+function outcome_of(program, opts)
+  local ok, s, failure = pcall(Do, program, {}, opts)
   if not ok then return "error: " .. tostring(s) end
   local parts = {}
   for i = 1, #s do
@@ -343,7 +345,7 @@ fn a_search_keeps_its_own_new_strings_while_another_reuses_the_lowering() -> mlu
 /// `copied_entry`): a copy reuses that lowering, anything else lowers afresh. Each case calls
 /// `Do` with a first program, then with a second, a new table; the second call's outcome (with
 /// `max_steps` where a case needs the path of a statement in the error) must be what a fresh
-/// state gives for it.
+/// state gives for it (`OUTCOME`'s `outcome_of`).
 struct CopyCase {
     name: &'static str,
     /// Defines `first` and `second` (functions making the programs) and `opts`.
@@ -458,19 +460,9 @@ const COPY_CASES: &[CopyCase] = &[
     },
 ];
 
-/// Runs `Do(program(), {}, opts)`: the trace and failure flag, or the error message.
-const COPY_OUTCOME: &str = r#"
-function outcome_of(program)
-  local ok, s, failure = pcall(Do, program(), {}, opts)
-  if not ok then return "error: " .. tostring(s) end
-  return trace(s) .. (failure and " [failure]" or "")
-end
-"#;
-
 fn copy_state(env_setup: &str, case: &CopyCase) -> mlua::Result<mlua::Lua> {
     let lua = elevator()?;
-    lua.load(TRACE).exec()?;
-    lua.load(COPY_OUTCOME).exec()?;
+    lua.load(OUTCOME).exec()?;
     lua.load(env_setup).exec()?;
     lua.load(case.programs).exec()?;
     Ok(lua)
@@ -480,13 +472,13 @@ fn run_copy_cases(env_setup: &str, cases: &[CopyCase]) -> mlua::Result<()> {
     let mut failures = Vec::new();
     for case in cases {
         let cached = copy_state(env_setup, case)?;
-        let _: String = eval(&cached, "return outcome_of(first)")?;
+        let _: String = eval(&cached, "return outcome_of(first(), opts)")?;
         cached.load(case.between).exec()?;
-        let after: String = eval(&cached, "return outcome_of(second)")?;
+        let after: String = eval(&cached, "return outcome_of(second(), opts)")?;
 
         let fresh = copy_state(env_setup, case)?;
         fresh.load(case.between).exec()?;
-        let expected: String = eval(&fresh, "return outcome_of(second)")?;
+        let expected: String = eval(&fresh, "return outcome_of(second(), opts)")?;
         if after != expected {
             failures.push(format!(
                 "{}: got {after:?}, a fresh state gives {expected:?}",
