@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use crate::eval::{Limits, Machine};
 use crate::formula::{check, Ctx};
 use crate::lower::{atom_query_in, describe, helper_env, read_opts, with_stack, Lowerer};
-use crate::lowering_cache::Lowered;
+use crate::lowering_cache::{DomainLowering, Found, Lowered};
 use crate::lua_host::{host_error as host, Active, BaseStrings, LuaHost, Running, Shared};
 use crate::read_log::{unrecorded, Recording};
 use crate::situation::{NodeId, ROOT};
@@ -150,7 +150,7 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
         .lowerings
         .find(lua, &helpers, program_table, &opts.env)?;
     let (lowered, start) = match found {
-        Some(mut lowered) => {
+        Found::Lowering(mut lowered) => {
             // S0 (`nil` or a list of raw length 0) needs no lowerer to read.
             let start = if is_s0(&s) {
                 Vec::new()
@@ -160,41 +160,8 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
             };
             (lowered, start)
         }
-        None => {
-            let recording = Recording::start();
-            let axioms = lua.create_table().map_err(host)?;
-            let mut interner = Interner::default();
-            let mut lowerer =
-                Lowerer::new(lua, opts.env.clone(), axioms.clone(), &mut interner, false);
-            let bodies = lowerer.read_domain()?;
-            let start = unrecorded(|| lowerer.read_situation(&s, "s"))?;
-            let (root, frame_size) = lowerer.lower_all(&program, bodies)?;
-            let value_initially = lowerer.take_value_initially();
-            let (program_arena, mut domain) = lowerer.into_parts();
-            domain.axiom_params = visible_params(lua, &axioms)?;
-            let reads = recording.finish();
-            let lowered = Lowered {
-                program: Rc::new(program_arena),
-                domain: Rc::new(domain),
-                strings: BaseStrings::new(interner.len()),
-                spare: Spare::default(),
-                interner,
-                axioms,
-                root,
-                frame_size,
-                value_initially,
-            };
-            if let Some(reads) = reads {
-                shared.lowerings.keep(
-                    lua,
-                    program_table.clone(),
-                    opts.env.clone(),
-                    reads,
-                    lowered.clone(),
-                )?;
-            }
-            (lowered, start)
-        }
+        Found::Domain(kept) => lower_on_domain(lua, &shared, &program, program_table, &s, kept)?,
+        Found::Nothing => lower_afresh(lua, &shared, &program, program_table, &s, &opts.env)?,
     };
     let Lowered {
         program,
@@ -227,6 +194,102 @@ fn prepare(lua: &Lua, args: &MultiValue, fname: &str) -> Result<Prepared> {
         host,
         spare,
     })
+}
+
+/// The start situation a lowering read: per action, its id and arguments.
+type Start = Vec<(u32, Rc<[Term]>)>;
+
+/// Lowers a call's program and env's domain, in the reference's order (the domain, `s`, the
+/// program, the procedure bodies), and keeps the lowering: its domain part (the reads of
+/// `read_domain` and of the bodies) apart from its program's, so that a later call with
+/// another program can lower only that (`lower_on_domain`).
+fn lower_afresh(
+    lua: &Lua,
+    shared: &Shared,
+    program: &Value,
+    program_table: &Table,
+    s: &Value,
+    env: &Table,
+) -> Result<(Lowered, Start)> {
+    let recording = Recording::start();
+    let axioms = lua.create_table().map_err(host)?;
+    let mut interner = Interner::default();
+    let mut lowerer = Lowerer::new(lua, env.clone(), axioms.clone(), &mut interner, false);
+    let bodies = lowerer.read_domain()?;
+    let start = unrecorded(|| lowerer.read_situation(s, "s"))?;
+    let program_from = recording.mark();
+    let (root, frame_size) = lowerer.lower_program(program)?;
+    let program_to = recording.mark();
+    lowerer.lower_bodies(bodies)?;
+    let value_initially = lowerer.take_value_initially();
+    let (program_arena, mut domain) = lowerer.into_parts();
+    domain.axiom_params = visible_params(lua, &axioms)?;
+    let reads = recording.finish();
+    let lowered = Lowered {
+        program: Rc::new(program_arena),
+        domain: Rc::new(domain),
+        strings: BaseStrings::new(interner.len()),
+        spare: Spare::default(),
+        interner,
+        axioms,
+        root,
+        frame_size,
+        value_initially,
+    };
+    if let Some(mut domain_reads) = reads {
+        let body_reads = domain_reads.split_off(program_to);
+        let program_reads = domain_reads.split_off(program_from);
+        domain_reads.extend(body_reads);
+        let kept = DomainLowering::new(lua, env.clone(), domain_reads, &lowered)?;
+        shared.lowerings.keep_domain(kept.clone());
+        shared.lowerings.keep(
+            lua,
+            program_table.clone(),
+            program_reads,
+            kept,
+            lowered.clone(),
+        )?;
+    }
+    Ok((lowered, start))
+}
+
+/// Lowers a call's program on env's kept domain lowering, whose reads are unchanged: `s`, then
+/// the program, into arenas that continue its arenas and a copy of its interner, as a fresh
+/// lowering would after a domain and bodies that gave no error. Keeps the result with the
+/// program's reads.
+fn lower_on_domain(
+    lua: &Lua,
+    shared: &Shared,
+    program: &Value,
+    program_table: &Table,
+    s: &Value,
+    kept: Rc<DomainLowering>,
+) -> Result<(Lowered, Start)> {
+    let recording = Recording::start();
+    let mut interner = kept.interner.clone();
+    let mut lowerer = Lowerer::on_domain(lua, &kept.domain, &mut interner, kept.program.clone());
+    let start = unrecorded(|| lowerer.read_situation(s, "s"))?;
+    let (root, frame_size) = lowerer.lower_program(program)?;
+    let (program_arena, _) = lowerer.into_parts();
+    let reads = recording.finish();
+    let lowered = Lowered {
+        program: Rc::new(program_arena),
+        domain: kept.domain.clone(),
+        strings: BaseStrings::new(interner.len()),
+        spare: Spare::default(),
+        interner,
+        axioms: kept.axioms.clone(),
+        root,
+        frame_size,
+        value_initially: kept.value_initially.clone(),
+    };
+    if let Some(reads) = reads {
+        shared
+            .lowerings
+            .keep(lua, program_table.clone(), reads, kept, lowered.clone())?;
+    }
+    // The domain holds the table-valued `initially` values as they were when it was lowered.
+    Ok((shared.lowerings.reread_values(lua, lowered)?, start))
 }
 
 /// Per axiom of the table (index 0 unused), how many arguments it can see

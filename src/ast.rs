@@ -5,6 +5,8 @@
 //! read-only [`Program`] that the search walks by index. Invariant: every id stored in a
 //! node indexes the arena it names; a node never refers to a Lua value.
 
+use std::rc::Rc;
+
 use crate::term::Term;
 
 /// Index of a statement in [`Program::stmts`].
@@ -110,40 +112,115 @@ pub enum Formula {
 }
 
 /// The arenas of one call: the program, every procedure body, and their paths.
+///
+/// A call whose program is new to a kept domain lowering (`lowering_cache`, `Found::Domain`)
+/// continues that lowering's arenas instead of copying them: ids below `base`'s lengths are
+/// `base`'s nodes, the ones above this program's own. Copying them, and dropping the copy,
+/// took 20 000 instructions of such a call; the lookup costs one comparison.
 #[derive(Default, Debug)]
 pub struct Program {
-    pub stmts: Vec<Stmt>,
-    pub stmt_paths: Vec<String>,
-    pub formulas: Vec<Formula>,
-    pub formula_paths: Vec<String>,
+    base: Option<Rc<Program>>,
+    base_stmts: u32,
+    base_formulas: u32,
+    stmts: Vec<Stmt>,
+    stmt_paths: Vec<String>,
+    formulas: Vec<Formula>,
+    formula_paths: Vec<String>,
 }
 
 impl Program {
+    /// Empty arenas that continue `base`'s: the first node pushed gets the id after its last.
+    pub fn continuing(base: Rc<Program>) -> Program {
+        Program {
+            base_stmts: base.n_stmts(),
+            base_formulas: base.n_formulas(),
+            base: Some(base),
+            ..Program::default()
+        }
+    }
+
+    fn n_stmts(&self) -> u32 {
+        self.base_stmts + self.stmts.len() as u32
+    }
+
+    fn n_formulas(&self) -> u32 {
+        self.base_formulas + self.formulas.len() as u32
+    }
+
     pub fn push_stmt(&mut self, stmt: Stmt, path: &str) -> StmtId {
         self.stmts.push(stmt);
         self.stmt_paths.push(path.to_string());
-        (self.stmts.len() - 1) as StmtId
+        self.n_stmts() - 1
     }
 
     pub fn push_formula(&mut self, formula: Formula, path: &str) -> FormulaId {
         self.formulas.push(formula);
         self.formula_paths.push(path.to_string());
-        (self.formulas.len() - 1) as FormulaId
+        self.n_formulas() - 1
+    }
+
+    /// The arenas holding `id` (this program's or its base's) and its index there.
+    fn stmt_at(&self, id: StmtId) -> (&Program, usize) {
+        match &self.base {
+            Some(base) if id < self.base_stmts => base.stmt_at(id),
+            _ => (self, (id - self.base_stmts) as usize),
+        }
+    }
+
+    fn formula_at(&self, id: FormulaId) -> (&Program, usize) {
+        match &self.base {
+            Some(base) if id < self.base_formulas => base.formula_at(id),
+            _ => (self, (id - self.base_formulas) as usize),
+        }
     }
 
     pub fn stmt(&self, id: StmtId) -> &Stmt {
-        &self.stmts[id as usize]
+        let (arenas, i) = self.stmt_at(id);
+        &arenas.stmts[i]
     }
 
     pub fn formula(&self, id: FormulaId) -> &Formula {
-        &self.formulas[id as usize]
+        let (arenas, i) = self.formula_at(id);
+        &arenas.formulas[i]
     }
 
     pub fn stmt_path(&self, id: StmtId) -> &str {
-        &self.stmt_paths[id as usize]
+        let (arenas, i) = self.stmt_at(id);
+        &arenas.stmt_paths[i]
     }
 
     pub fn formula_path(&self, id: FormulaId) -> &str {
-        &self.formula_paths[id as usize]
+        let (arenas, i) = self.formula_at(id);
+        &arenas.formula_paths[i]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::rc::Rc;
+
+    use super::{Formula, Program, Stmt};
+
+    #[test]
+    fn a_continuing_program_numbers_its_nodes_after_its_base_and_finds_both() {
+        let mut base = Program::default();
+        let a = base.push_stmt(Stmt::Star(0), "body a");
+        let b = base.push_stmt(Stmt::Test(0), "body b");
+        let f = base.push_formula(Formula::Const(true), "body f");
+        let base = Rc::new(base);
+        let mut program = Program::continuing(base.clone());
+        let c = program.push_stmt(Stmt::Star(b), "program[1]");
+        let g = program.push_formula(Formula::Const(false), "program[1][2]");
+        assert_eq!((a, b, c, f, g), (0, 1, 2, 0, 1));
+        assert_eq!(program.stmt_path(a), "body a");
+        assert_eq!(program.stmt_path(c), "program[1]");
+        assert!(matches!(program.stmt(c), Stmt::Star(1)));
+        assert!(matches!(program.stmt(b), Stmt::Test(0)));
+        assert!(matches!(program.formula(f), Formula::Const(true)));
+        assert!(matches!(program.formula(g), Formula::Const(false)));
+        assert_eq!(program.formula_path(g), "program[1][2]");
+        // The base is shared, not copied, and stays as it was.
+        assert_eq!(Rc::strong_count(&base), 2);
+        assert_eq!(base.n_stmts(), 2);
     }
 }

@@ -2,17 +2,22 @@
 //!
 //! SPEC §2 reads the sets and tables at every call, so a domain may change between calls; a
 //! robot's control loop calls `Do` with the same program and domain over and over. A call
-//! lowers with a [`crate::read_log::Recording`] active; the reads it made (with what each saw) are
-//! kept as a flat Lua list, next to the lowered program and domain, under the program table
-//! and env of the call. The next call with the same program table and env, or with a new
-//! table that is a copy of that program (`copied_entry`), replays the reads: when each read
-//! gives again what it gave (raw equality, the same number subtype, the same sign of zero),
-//! the lowering would be the same, and it is reused; otherwise the call lowers afresh. See `Check` for how the reads are replayed on each host.
+//! lowers with a [`crate::read_log::Recording`] active; the reads it made (with what each saw)
+//! are kept as flat Lua lists in two parts: the domain's (`read_domain` and the procedure
+//! bodies), kept once per env as a [`DomainLowering`], and the program's, kept in an entry
+//! with the lowered program under the program table and env of the call. The next call with
+//! the same program table and env, or with a new table that is a copy of that program
+//! (`copied_entry`), replays both parts: when each read gives again what it gave (raw
+//! equality, the same number subtype, the same sign of zero), the lowering would be the same,
+//! and it is reused. A call with another program replays the domain's part only, and when it
+//! is unchanged lowers just its program on the kept domain (`Found::Domain`); otherwise the
+//! call lowers afresh. See `Check` for how the reads are replayed on each host.
 //!
-//! In: the reads of one lowering and its result. Out: that result again, or nothing. A
-//! table-valued `initially` is not part of what is reused: its contents are read again at
-//! every call (they may change in place). Invariant: only a lowering that succeeded is kept,
-//! at most [`CAPACITY`] of them, the most recently used first.
+//! In: the reads of one lowering and its result. Out: that result again, or its domain part,
+//! or nothing. A table-valued `initially` is not part of what is reused: its contents are read
+//! again at every call (they may change in place). Invariant: only a lowering that succeeded
+//! is kept, at most [`CAPACITY`] entries (the most recently used first) and [`CAPACITY`]
+//! domain lowerings (the most recently kept first).
 
 use std::cell::RefCell;
 use std::os::raw::c_int;
@@ -26,12 +31,14 @@ use crate::domain::{Domain, Initially};
 use crate::error::Result;
 use crate::lower::initial_value;
 use crate::lua_host::{host_error as host, BaseStrings, Helpers};
-use crate::raw_lua::{fill_list, reads_unchanged, same_program, value_is, CheckStep, Expected};
-use crate::read_log::{Key, Read};
+use crate::raw_lua::{
+    fill_list, reads_unchanged, same_program, value_is, CheckPart, CheckStep, Expected,
+};
+use crate::read_log::{self, Key, Read};
 use crate::term::{identical, Interner, Term};
 use crate::world::Spare;
 
-/// How many lowerings are kept (per Lua state).
+/// How many lowerings of programs, and how many domain lowerings, are kept (per Lua state).
 pub const CAPACITY: usize = 4;
 
 /// A lowering: what `Do` needs besides `s` and `opts`.
@@ -54,12 +61,103 @@ pub struct Lowered {
     pub spare: Spare,
 }
 
+/// The reads of one part of a lowering, as kept: the flat list (see `encode`) and how it is
+/// replayed.
+#[derive(Clone)]
+struct Reads {
+    list: Table,
+    check: Check,
+}
+
+impl Reads {
+    fn new(lua: &Lua, reads: Vec<Read>) -> Result<Reads> {
+        let (list, steps) = encode(lua, reads)?;
+        let check = if NATIVE_CHECK {
+            Check::Native(steps.into())
+        } else {
+            Check::Loop
+        };
+        Ok(Reads { list, check })
+    }
+
+    /// The reads as a part of the native pass; `None` when the loop checks them (see [`Check`]).
+    fn part(&self) -> Option<CheckPart<'_>> {
+        match &self.check {
+            Check::Native(steps) => Some((&self.list, steps)),
+            Check::Loop => None,
+        }
+    }
+
+    /// Whether every read gives again what it gave, by the native pass, which runs no Lua
+    /// code; `None` when the loop must decide (see [`Check`]).
+    fn native(&self, lua: &Lua, env: &Table) -> Option<bool> {
+        let part = self.part()?;
+        reads_unchanged(lua, &[part], env).map(|unchanged| unchanged == 1)
+    }
+
+    /// Whether every read gives again what it gave. The loop may run env's metamethods, which
+    /// may call back into golog: the caller holds no borrow of the cache.
+    fn unchanged(&self, lua: &Lua, helpers: &Helpers, env: &Table) -> Result<bool> {
+        if let Some(same) = self.native(lua, env) {
+            return Ok(same);
+        }
+        helpers
+            .unchanged
+            .call((self.list.clone(), env.clone()))
+            .map_err(host)
+    }
+}
+
+/// The part of a lowering that does not depend on the program: what `read_domain` read and
+/// the procedure bodies `lower_bodies` lowered, for one env. A call whose program has no kept
+/// lowering (another argument, `Do({{"proc_serve", {n}}}, s)`) lowers only its program, into
+/// arenas that continue these, when these reads are unchanged (`Found::Domain`).
+///
+/// Only a lowering that succeeded is kept, so its `read_domain` and bodies gave no error: an
+/// error of the new program is then the first that a fresh lowering, which lowers the program
+/// before the bodies, reports too.
+pub struct DomainLowering {
+    env: Table,
+    /// The reads of `read_domain` and `lower_bodies`, in that order.
+    reads: Reads,
+    /// The arenas of the lowering that made this one: the bodies, and that call's program,
+    /// which the programs lowered on this one continue (`ast::Program::continuing`) and leave
+    /// unused.
+    pub program: Rc<Program>,
+    pub domain: Rc<Domain>,
+    /// The interner after that lowering (each program lowered on it starts from a copy).
+    pub interner: Interner,
+    pub axioms: Table,
+    pub value_initially: Vec<(u32, Table)>,
+}
+
+impl DomainLowering {
+    /// Keeps what a successful lowering's domain part made, with the reads that made it.
+    pub fn new(
+        lua: &Lua,
+        env: Table,
+        reads: Vec<Read>,
+        lowered: &Lowered,
+    ) -> Result<Rc<DomainLowering>> {
+        Ok(Rc::new(DomainLowering {
+            env,
+            reads: Reads::new(lua, reads)?,
+            program: lowered.program.clone(),
+            domain: lowered.domain.clone(),
+            interner: lowered.interner.clone(),
+            axioms: lowered.axioms.clone(),
+            value_initially: lowered.value_initially.clone(),
+        }))
+    }
+}
+
+/// One kept lowering: its program's own reads, and the domain lowering it was made on (whose
+/// reads are checked first, then these).
 struct Entry {
     program: Table,
     env: Table,
-    /// The reads, flat: see `encode`.
-    reads: Table,
-    check: Check,
+    reads: Reads,
+    domain: Rc<DomainLowering>,
     lowered: Lowered,
 }
 
@@ -73,6 +171,7 @@ struct Entry {
 /// per call from one process to the next (its JIT trace did not always compile), the loop 21 900
 /// to 26 900, in the same time (benches/README.md, "Where the time goes"). On every host, while
 /// env has a metatable (whose `__index` ordinary indexing may run), the `unchanged` loop decides.
+#[derive(Clone)]
 enum Check {
     Native(Rc<[CheckStep]>),
     Loop,
@@ -81,50 +180,57 @@ enum Check {
 /// Whether entries are checked by the native pass (see [`Check`]).
 const NATIVE_CHECK: bool = !cfg!(feature = "luajit");
 
+/// What [`LoweringCache::find`] found for a call.
+pub enum Found {
+    /// A kept lowering of the program (or of a program it copies), nothing it read changed.
+    Lowering(Lowered),
+    /// No lowering of the program, but one of env's domain whose reads are unchanged.
+    Domain(Rc<DomainLowering>),
+    /// Nothing: the call lowers afresh.
+    Nothing,
+}
+
 #[derive(Default)]
 pub struct LoweringCache {
     entries: RefCell<Vec<Entry>>,
+    /// At most [`CAPACITY`] domain lowerings, one per env, the most recently kept first.
+    /// Entries hold their own: one dropped here stays while an entry has it.
+    domains: RefCell<Vec<Rc<DomainLowering>>>,
     /// The key `"initially"` as a Lua string, made once: reading a declaration's value with
     /// it pushes no new string.
     initially_key: RefCell<Option<mlua::LuaString>>,
 }
 
 impl LoweringCache {
-    /// The kept lowering of `program` in `env`, if nothing it read has changed; its
-    /// table-valued `initially` values are read again. `program` is the table of an entry, or
-    /// a copy of one (`copied_entry`).
+    /// The kept lowering of `program` in `env`, if nothing it read has changed, with its
+    /// table-valued `initially` values read again; else env's kept domain lowering, if nothing
+    /// that read has changed. `program` is the table of an entry, or a copy of one
+    /// (`copied_entry`).
+    ///
+    /// The domain's reads are checked before the program's. Only the domain's include reads
+    /// of env (the program's lowering reads no env: `keep` keeps no entry otherwise), and the
+    /// check's loop replays those first, so any metamethod the check runs has run before a
+    /// table read is compared.
     pub fn find(
         &self,
         lua: &Lua,
         helpers: &Helpers,
         program: &Table,
         env: &Table,
-    ) -> Result<Option<Lowered>> {
+    ) -> Result<Found> {
         let (index, copy_of) = match self.position(program, env) {
             Some(index) => (index, None),
             None => match self.copied_entry(lua, program, env) {
                 Some((index, old)) => (index, Some(old)),
-                None => return Ok(None),
+                None => return self.find_domain(lua, helpers, env),
             },
         };
-        let native = {
-            let entries = self.entries.borrow();
-            let entry = &entries[index];
-            // No Lua code runs in the native replay: the borrow may be held.
-            match &entry.check {
-                Check::Native(steps) => reads_unchanged(lua, &entry.reads, env, steps),
-                Check::Loop => None,
-            }
-        };
-        let unchanged = match native {
-            Some(same) => same,
-            None => {
-                // The loop may run env's metamethods, which may call back into golog: no
-                // borrow of the entries is held.
-                let reads = self.entries.borrow()[index].reads.clone();
-                helpers.unchanged.call((reads, env.clone())).map_err(host)?
-            }
-        };
+        let (domain, unchanged) = self.check_entry(lua, helpers, index, env)?;
+        if !unchanged.0 {
+            self.forget_domain(&domain);
+            return Ok(Found::Nothing);
+        }
+        let unchanged = unchanged.1;
         // Env's metamethods, which the loop may have run, could have changed the copy since it
         // was compared: it is compared again then.
         let still_a_copy = match &copy_of {
@@ -135,21 +241,83 @@ impl LoweringCache {
         };
         let kept = copy_of.as_ref().unwrap_or(program);
         let mut entries = self.entries.borrow_mut();
-        if index >= entries.len() || entries[index].program.to_pointer() != kept.to_pointer() {
-            return Ok(None);
-        }
+        // The checks may have run Lua code that called golog, and changed the entries.
+        let Some(index) = entries.iter().position(|e| {
+            e.program.to_pointer() == kept.to_pointer() && e.env.to_pointer() == env.to_pointer()
+        }) else {
+            return Ok(Found::Domain(domain));
+        };
         if !unchanged {
             entries.remove(index);
-            return Ok(None);
+            return Ok(Found::Domain(domain));
         }
-        if !still_a_copy {
-            return Ok(None);
+        if !still_a_copy || !Rc::ptr_eq(&entries[index].domain, &domain) {
+            return Ok(Found::Domain(domain));
         }
         let entry = entries.remove(index);
         let lowered = entry.lowered.clone();
         entries.insert(0, entry);
         drop(entries);
-        Ok(Some(self.reread_values(lua, lowered)?))
+        Ok(Found::Lowering(self.reread_values(lua, lowered)?))
+    }
+
+    /// Checks the entry at `index`: its domain lowering, and whether the domain's reads and
+    /// then (when those are) the program's are unchanged.
+    fn check_entry(
+        &self,
+        lua: &Lua,
+        helpers: &Helpers,
+        index: usize,
+        env: &Table,
+    ) -> Result<(Rc<DomainLowering>, (bool, bool))> {
+        let (domain, native) = {
+            let entries = self.entries.borrow();
+            let entry = &entries[index];
+            // No Lua code runs in the native pass: the borrow may be held.
+            let native = match (entry.domain.reads.part(), entry.reads.part()) {
+                (Some(domain), Some(program)) => reads_unchanged(lua, &[domain, program], env)
+                    .map(|unchanged| (unchanged >= 1, unchanged == 2)),
+                _ => None,
+            };
+            (entry.domain.clone(), native)
+        };
+        if let Some(unchanged) = native {
+            return Ok((domain, unchanged));
+        }
+        let reads = self.entries.borrow()[index].reads.clone();
+        if !domain.reads.unchanged(lua, helpers, env)? {
+            return Ok((domain, (false, false)));
+        }
+        let same = reads.unchanged(lua, helpers, env)?;
+        Ok((domain, (true, same)))
+    }
+
+    /// Env's kept domain lowering, if its reads are unchanged (else it is dropped).
+    fn find_domain(&self, lua: &Lua, helpers: &Helpers, env: &Table) -> Result<Found> {
+        let domain = {
+            let domains = self.domains.borrow();
+            match domains
+                .iter()
+                .find(|d| d.env.to_pointer() == env.to_pointer())
+            {
+                Some(d) => d.clone(),
+                None => return Ok(Found::Nothing),
+            }
+        };
+        if domain.reads.unchanged(lua, helpers, env)? {
+            Ok(Found::Domain(domain))
+        } else {
+            self.forget_domain(&domain);
+            Ok(Found::Nothing)
+        }
+    }
+
+    /// Drops a domain lowering whose reads changed, and every entry made on it.
+    fn forget_domain(&self, domain: &Rc<DomainLowering>) {
+        self.domains.borrow_mut().retain(|d| !Rc::ptr_eq(d, domain));
+        self.entries
+            .borrow_mut()
+            .retain(|e| !Rc::ptr_eq(&e.domain, domain));
     }
 
     /// The entry kept for this very program table and env.
@@ -175,16 +343,30 @@ impl LoweringCache {
         found.map(|i| (i, entries[i].program.clone()))
     }
 
-    /// Keeps a lowering made with the given reads.
+    /// Keeps env's domain lowering, in place of the one kept for env before.
+    pub fn keep_domain(&self, domain: Rc<DomainLowering>) {
+        let mut domains = self.domains.borrow_mut();
+        domains.retain(|d| d.env.to_pointer() != domain.env.to_pointer());
+        domains.insert(0, domain);
+        domains.truncate(CAPACITY);
+    }
+
+    /// Keeps a lowering of `program` made on `domain` with the given reads of the program's
+    /// own lowering. A lowering whose program part read env is not kept (none does today):
+    /// the check replays env's reads, which may run metamethods, with the domain's only.
     pub fn keep(
         &self,
         lua: &Lua,
         program: Table,
-        env: Table,
         reads: Vec<Read>,
+        domain: Rc<DomainLowering>,
         lowered: Lowered,
     ) -> Result<()> {
-        let (reads, steps) = encode(lua, reads)?;
+        if reads.iter().any(|r| matches!(r, Read::Env(..))) {
+            return Ok(());
+        }
+        let reads = Reads::new(lua, reads)?;
+        let env = domain.env.clone();
         let mut entries = self.entries.borrow_mut();
         entries.retain(|e| {
             e.program.to_pointer() != program.to_pointer() || e.env.to_pointer() != env.to_pointer()
@@ -195,11 +377,7 @@ impl LoweringCache {
                 program,
                 env,
                 reads,
-                check: if NATIVE_CHECK {
-                    Check::Native(steps.into())
-                } else {
-                    Check::Loop
-                },
+                domain,
                 lowered,
             },
         );
@@ -211,7 +389,7 @@ impl LoweringCache {
     /// copied only when one of them differs from what it holds (a robot's loop rarely changes
     /// them between calls): a value is first compared in place with what the domain holds
     /// (`raw_lua::value_is`, which makes nothing), and read in full only when it differs.
-    fn reread_values(&self, lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
+    pub fn reread_values(&self, lua: &Lua, mut lowered: Lowered) -> Result<Lowered> {
         if lowered.value_initially.is_empty() {
             return Ok(lowered);
         }
@@ -276,7 +454,7 @@ struct TableReads {
 /// `n_env, (name, value) * n_env`, then per table `table, len or false, count or false,
 /// n_gets, (key, kind, value) * n_gets`. `n` holds the list's length (values may be nil).
 /// With it, the same reads as steps over its slots for `raw_lua::reads_unchanged`.
-fn encode(lua: &Lua, reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
+fn encode(lua: &Lua, mut reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
     let mut envs: Vec<(String, Value)> = Vec::new();
     let mut seen_env: AHashSet<String> = AHashSet::default();
     let mut groups: Vec<TableReads> = Vec::new();
@@ -294,7 +472,7 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
             groups.len() - 1
         })
     };
-    for read in reads {
+    for read in reads.drain(..) {
         match read {
             Read::Get(..) | Read::AnyTable(..) => {
                 let (t, key, value, kind) = match read {
@@ -352,6 +530,7 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
             }
         }
     }
+    read_log::recycle(reads);
     let size = 1 + envs.len() * 2 + groups.iter().map(|g| 4 + g.gets.len() * 3).sum::<usize>();
     let mut values: Vec<Value> = Vec::with_capacity(size);
     let mut steps = Vec::with_capacity(size);
@@ -401,6 +580,7 @@ fn encode(lua: &Lua, reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
         .map_err(host)?;
     fill_list(lua, &list, &values).map_err(host)?;
     list.raw_set("n", values.len()).map_err(host)?;
+
     Ok((list, steps))
 }
 
@@ -429,8 +609,11 @@ fn expected(value: &Value, kind: i64) -> Expected {
 mod tests {
     use mlua::{Lua, Table};
 
-    /// The paper's elevator, lowered once for `first`; then `find` with other tables.
-    fn found(program: &str) -> bool {
+    use super::Found;
+
+    /// What `find` finds after the paper's elevator was lowered once for `first`, for the table
+    /// `program` gives: `"lowering"`, `"domain"` or `"nothing"`.
+    fn found(program: &str) -> &'static str {
         let lua = Lua::new();
         crate::api::register(&lua).expect("register");
         lua.load(include_str!("../examples/elevator.lua"))
@@ -442,29 +625,42 @@ mod tests {
         let shared = crate::api::shared(&lua);
         let helpers = shared.helpers(&lua).expect("helpers");
         let table: Table = lua.load(program).eval().expect("program");
-        shared
+        let found = shared
             .lowerings
             .find(&lua, &helpers, &table, &lua.globals())
-            .expect("find")
-            .is_some()
+            .expect("find");
+        match found {
+            Found::Lowering(_) => "lowering",
+            Found::Domain(_) => "domain",
+            Found::Nothing => "nothing",
+        }
     }
 
     #[test]
     fn the_same_table_and_a_copy_of_it_find_the_lowering() {
-        assert!(found("return first"));
-        assert!(found("return {{'proc_control'}}"));
+        assert_eq!(found("return first"), "lowering");
+        assert_eq!(found("return {{'proc_control'}}"), "lowering");
     }
 
     #[test]
-    fn another_program_or_the_same_one_shared_otherwise_does_not() {
-        assert!(!found("return {{'proc_park'}}"));
-        assert!(!found("return {{'proc_control'}, {'proc_park'}}"));
-        assert!(!found("return {{'proc_control', {}}}"));
-        assert!(!found("local a = {'proc_control'}; return {a, a}"));
+    fn another_program_or_the_same_one_shared_otherwise_finds_the_domain() {
+        assert_eq!(found("return {{'proc_park'}}"), "domain");
+        assert_eq!(found("return {{'proc_control'}, {'proc_park'}}"), "domain");
+        assert_eq!(found("return {{'proc_control', {}}}"), "domain");
+        assert_eq!(found("local a = {'proc_control'}; return {a, a}"), "domain");
+        assert_eq!(found("first[1][1] = 'proc_park'; return first"), "domain");
     }
 
     #[test]
-    fn a_copy_does_not_once_the_domain_changed() {
-        assert!(!found("proc_park[2] = {}; return {{'proc_control'}}"));
+    fn nothing_once_the_domain_changed() {
+        assert_eq!(
+            found("proc_park[2] = {}; return {{'proc_control'}}"),
+            "nothing"
+        );
+        assert_eq!(found("proc_park[2] = {}; return first"), "nothing");
+        assert_eq!(
+            found("D_act.jump = true; return {{'proc_park'}}"),
+            "nothing"
+        );
     }
 }

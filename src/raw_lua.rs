@@ -52,7 +52,7 @@ mod same_program_tests;
 
 pub use atom::atom_query;
 pub use build::{fill_list, move_situation, new_list, new_tuple_list};
-pub use check::{reads_unchanged, same_program, value_is, CheckStep, Expected};
+pub use check::{reads_unchanged, same_program, value_is, CheckPart, CheckStep, Expected};
 pub use retract::retract_function;
 pub use value::{flatten, BadValue, Fast, Given, Ours, ReadValue, Room};
 

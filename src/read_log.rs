@@ -4,8 +4,8 @@
 //!
 //! In: each raw read (`rawget`, raw length, a `next` walk) and each ordinary read of `env`
 //! that `lower/` makes while a [`Recording`] is active. Out: the list of [`Read`]s, each
-//! with what it saw. Invariant: every table read `lower/` makes during `read_domain` and
-//! `lower_all` goes through the reading functions of `lower/read.rs` (`raw`, `raw_field`,
+//! with what it saw. Invariant: every table read `lower/` makes during `read_domain`,
+//! `lower_program` and `lower_bodies` goes through the reading functions of `lower/read.rs` (`raw`, `raw_field`,
 //! `raw_len`, `raw_pairs`, `env_get`), which [`note`] each read, so the log is complete: when
 //! every read gives again what it gave, the lowering would be the same.
 
@@ -39,6 +39,10 @@ pub enum Read {
 /// reads more is not kept (a program that large costs its lowering anyway).
 pub const MAX_READS: usize = 1500;
 
+/// The largest list [`recycle`] keeps for the next recording: a program's reads (tens) and a
+/// small domain's (hundreds), 104 bytes each.
+const MAX_SPARE: usize = 1024;
+
 /// The reads of the recording in progress; `None` inside once it went past [`MAX_READS`].
 struct Log {
     reads: Option<Vec<Read>>,
@@ -46,6 +50,8 @@ struct Log {
 
 thread_local! {
     static LOG: RefCell<Option<Log>> = const { RefCell::new(None) };
+    /// An empty list with room, from a finished recording, for the next one (see [`recycle`]).
+    static SPARE: RefCell<Vec<Read>> = const { RefCell::new(Vec::new()) };
 }
 
 /// Notes a read if a recording is active; `read` builds it only then.
@@ -70,12 +76,21 @@ pub struct Recording {
 
 impl Recording {
     pub fn start() -> Recording {
-        let outer = LOG.with(|log| {
-            log.borrow_mut().replace(Log {
-                reads: Some(Vec::new()),
-            })
-        });
+        let list = SPARE.with(|spare| std::mem::take(&mut *spare.borrow_mut()));
+        let outer = LOG.with(|log| log.borrow_mut().replace(Log { reads: Some(list) }));
         Recording { outer }
+    }
+
+    /// How many reads were made since the start: where the next one goes in the list
+    /// [`Recording::finish`] gives (so that a caller can split that list by the part of the
+    /// lowering that made each read).
+    pub fn mark(&self) -> usize {
+        LOG.with(|log| {
+            log.borrow()
+                .as_ref()
+                .and_then(|log| log.reads.as_ref())
+                .map_or(0, Vec::len)
+        })
     }
 
     /// The reads made since the start, or `None` when there were more than [`MAX_READS`].
@@ -89,6 +104,17 @@ impl Drop for Recording {
     fn drop(&mut self) {
         let outer = self.outer.take();
         LOG.with(|log| *log.borrow_mut() = outer);
+    }
+}
+
+/// Gives a finished recording's list back, emptied, for the next recording to fill. A
+/// lowering of a small program on a kept domain makes about 30 reads; growing a new list to
+/// hold them, or making one with room, took 11 000 to 14 000 instructions of such a call (the
+/// allocator's path for blocks of kilobytes, in a heap that Lua's garbage keeps busy).
+pub fn recycle(mut list: Vec<Read>) {
+    list.clear();
+    if list.capacity() <= MAX_SPARE {
+        SPARE.with(|spare| *spare.borrow_mut() = list);
     }
 }
 

@@ -2,7 +2,8 @@
 //!
 //! In: random domains and programs (tests/differential/domain_gen.rs), written as Lua source
 //! in the paper's format. Each case runs in one fresh embedded Lua state holding both
-//! backends: `Do` from three situations, the first executions of `golog.solutions`, `holds`
+//! backends: `Do` from three situations, then `Do` of a second program (which native lowers on
+//! the domain lowering the first kept), the first executions of `golog.solutions`, `holds`
 //! on random formulas and `has_fval` on random atoms, each on the reference and on native
 //! (tests/differential/harness.lua). Out: a failure when any pair of outcomes differs (the
 //! situation and flag compared deeply, with exact number subtypes), when an error is not a
@@ -76,6 +77,9 @@ fn run_both(source: &str) -> mlua::Result<Vec<Row>> {
 struct Coverage {
     do_calls: Cell<u64>,
     do_ok: Cell<u64>,
+    /// Second programs that ran to an outcome on both backends after a first `Do` that
+    /// succeeded: on native, lowered on the kept domain lowering.
+    second_on_domain: Cell<u64>,
     /// Cases generated so far, and the number of the first that failed (before shrinking).
     cases_run: Cell<u64>,
     first_failure: Cell<Option<u64>>,
@@ -101,7 +105,15 @@ fn compare_backends(choices: &[u16], coverage: &Coverage) -> Result<(), TestCase
     let rows = run_both(&source).map_err(|e| {
         TestCaseError::fail(format!("the harness failed: {e}\n--- domain ---\n{source}"))
     })?;
+    let mut first_ok = false;
     for row in &rows {
+        if row.label.starts_with("Do(CASE_PROGRAM, situation 1") {
+            first_ok = row.native.starts_with("ok ");
+        }
+        if row.label.starts_with("Do(CASE_PROGRAM2") && first_ok && row.native.starts_with("ok ") {
+            let n = coverage.second_on_domain.get();
+            coverage.second_on_domain.set(n + 1);
+        }
         if row.label.starts_with("Do(") {
             coverage.do_calls.set(coverage.do_calls.get() + 1);
             if row.reference.starts_with("ok ") && row.native.starts_with("ok ") {
@@ -131,6 +143,7 @@ fn reference_and_native_agree_on_random_domains() {
     let coverage = Coverage {
         do_calls: Cell::new(0),
         do_ok: Cell::new(0),
+        second_on_domain: Cell::new(0),
         cases_run: Cell::new(0),
         first_failure: Cell::new(None),
     };
@@ -142,10 +155,16 @@ fn reference_and_native_agree_on_random_domains() {
         panic!("differential: case {first} was the first to fail (then shrunk)\n{error}");
     }
     let (calls, ok) = (coverage.do_calls.get(), coverage.do_ok.get());
+    let (cases, second) = (coverage.cases_run.get(), coverage.second_on_domain.get());
     println!("differential: {calls} Do calls compared, {ok} succeeded on both backends");
+    println!("differential: {second} of {cases} second programs succeeded after a first that did");
     assert!(
         calls > 0 && ok * 5 >= calls,
         "the generator is degenerate: only {ok} of {calls} Do calls succeeded"
+    );
+    assert!(
+        second * 10 >= cases,
+        "too few second programs ran on a kept domain lowering: {second} of {cases}"
     );
 }
 

@@ -348,10 +348,15 @@ fn a_search_keeps_its_own_new_strings_while_another_reuses_the_lowering() -> mlu
 /// state gives for it (`OUTCOME`'s `outcome_of`).
 struct CopyCase {
     name: &'static str,
-    /// Defines `first` and `second` (functions making the programs) and `opts`.
+    /// Defines `first` and `second` (functions making the programs) and `opts` (which they
+    /// may set).
     programs: &'static str,
     /// Run between the two calls.
     between: &'static str,
+    /// Whether `between` changes what the second call gives (checked: without it, a fresh
+    /// state gives something else). The cases that change only the first program, or that show
+    /// which of two errors comes first, do not.
+    between_shows: bool,
 }
 
 const COPY_CASES: &[CopyCase] = &[
@@ -359,18 +364,21 @@ const COPY_CASES: &[CopyCase] = &[
         name: "the same program, a new table",
         programs: "function first() return {{'proc_control'}} end; second = first",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "another procedure",
         programs: "function first() return {{'proc_control'}} end
                    function second() return {{'proc_park'}} end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "an argument deep inside",
         programs: "function first() return {{'proc_serve', {'5'}}} end
                    function second() return {{'proc_serve', {'3'}}} end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "zero and minus zero",
@@ -379,42 +387,49 @@ const COPY_CASES: &[CopyCase] = &[
                    function first() return {{'proc_goFloor', {zero}}} end
                    function second() return {{'proc_goFloor', {-zero}}} end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "a single statement instead of a list of one",
         programs: "function first() return {{'proc_control'}} end
                    function second() return {'proc_control'} end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "an integer and a float",
         programs: "function first() return {{'proc_goFloor', {5}}} end
                    function second() return {{'proc_goFloor', {5.0}}} end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "a statement more",
         programs: "function first() return {{'proc_control'}} end
                    function second() return {{'proc_control'}, {'open'}} end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "a key besides the list",
         programs: "function first() return {{'proc_control'}} end
                    function second() return {{'proc_control'}, x = 1} end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "a cycle in the new table",
         programs: "function first() return {{'proc_control'}} end
                    function second() local t = {{'proc_control'}}; t[1][2] = t; return t end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "a metatable on the new table",
         programs: "function first() return {{'proc_control'}} end
                    function second() return setmetatable({{'proc_control'}}, {}) end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "the first shares a statement, the copy has two",
@@ -422,6 +437,7 @@ const COPY_CASES: &[CopyCase] = &[
                    function second() return {{'open'}, {'close'}, {'open'}} end
                    opts = {max_steps = 2}",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "the first has two statements, the copy shares one",
@@ -429,6 +445,7 @@ const COPY_CASES: &[CopyCase] = &[
                    function second() local a = {'open'}; return {a, {'close'}, a} end
                    opts = {max_steps = 2}",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "the program holds a procedure body's statement",
@@ -436,6 +453,7 @@ const COPY_CASES: &[CopyCase] = &[
                    function second() return {{'open', {}}, {'close'}} end
                    opts = {max_steps = 0}",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "env's __index changes the copy while the reads are checked",
@@ -446,19 +464,132 @@ const COPY_CASES: &[CopyCase] = &[
                    function first() return {{'proc_control'}} end
                    function second() prog_now = {{'proc_control'}}; armed = true; return prog_now end",
         between: "",
+        between_shows: false,
     },
     CopyCase {
         name: "a procedure changed between the calls",
         programs: "function first() return {{'proc_control'}} end; second = first",
         between: "proc_serve[2][4] = nil",
+        between_shows: true,
     },
     CopyCase {
         name: "the first program changed after its call into the second",
         programs: "kept = {{'proc_park'}}; function first() return kept end
                    function second() return {{'proc_control'}} end",
         between: "kept[1][1] = 'proc_control'",
+        between_shows: false,
+    },
+    // A second program that is not a copy of the first is lowered on the domain lowering the
+    // first call kept (lowering_cache.rs, `Found::Domain`) while that one's reads are unchanged.
+    CopyCase {
+        name: "another program with an unknown action",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'open'}, {'jump'}} end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program with a procedure called with too many arguments",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'proc_park', {'1'}}} end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program whose unbound variable is named in the error",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'proc_serve', {'n'}}} end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program, its statements named in a max_steps error",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'open'}, {'close'}, {'open'}} end
+                   opts = {max_steps = 2}",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program holding a procedure body's statement",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {proc_serve[2][3], {'close'}} end
+                   opts = {max_steps = 0}",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program with a pi and a while",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'while', {'some', {'n'}, {'on', {'n'}}},
+                     {'pi', {'m'}, {'?', {'on', {'m'}}}, {'proc_serve', {'m'}}}}} end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program after a procedure changed",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'proc_serve', {'3'}}} end",
+        between: "proc_serve[2][4] = nil",
+        between_shows: true,
+    },
+    CopyCase {
+        name: "another program after a procedure got an error",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'proc_serve', {'3'}}} end",
+        between: "proc_park[2] = {{'nosuch'}}",
+        between_shows: true,
+    },
+    CopyCase {
+        name: "another program with an error after a procedure got one (the program's first)",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'jump'}} end",
+        between: "proc_park[2] = {{'nosuch'}}",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program after an action left D_act",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'close'}} end",
+        between: "D_act.close = nil",
+        between_shows: true,
+    },
+    CopyCase {
+        name: "another program after a declaration table was replaced in env",
+        programs: "function first() return {{'proc_control'}} end
+                   function second() return {{'open'}, {'close'}} end",
+        between: "close = {name = 'close', Poss = function() return false end}",
+        between_shows: true,
+    },
+    CopyCase {
+        name: "another program after an initially value changed in place",
+        programs: "on.initially = {{'3'}, {'5'}}
+                   function first() return {{'proc_control'}} end
+                   function second() return {{'proc_control'}, {'open'}} end",
+        between: "table.insert(on.initially, {'1'})",
+        between_shows: true,
+    },
+    CopyCase {
+        name: "another program after a first whose program had an error",
+        programs: "function first() return {{'nosuch'}} end
+                   function second() return {{'proc_park'}} end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "another program in another env",
+        programs: "other = setmetatable({}, {__index = _G})
+                   other.proc_park = {name = 'park', {}, {{'open'}}}
+                   function first() opts = {env = other}; return {{'proc_park'}} end
+                   function second() opts = nil; return {{'proc_park'}, {'close'}} end",
+        between: "",
+        between_shows: false,
     },
 ];
+
+/// The calls of a copy case: the program is made first, since making it may set `opts`.
+const FIRST_CALL: &str = "local program = first(); return outcome_of(program, opts)";
+const SECOND_CALL: &str = "local program = second(); return outcome_of(program, opts)";
 
 fn copy_state(env_setup: &str, case: &CopyCase) -> mlua::Result<mlua::Lua> {
     let lua = elevator()?;
@@ -472,14 +603,27 @@ fn run_copy_cases(env_setup: &str, cases: &[CopyCase]) -> mlua::Result<()> {
     let mut failures = Vec::new();
     for case in cases {
         let cached = copy_state(env_setup, case)?;
-        let _: String = eval(&cached, "return outcome_of(first(), opts)")?;
+        let _: String = eval(&cached, FIRST_CALL)?;
         cached.load(case.between).exec()?;
-        let after: String = eval(&cached, "return outcome_of(second(), opts)")?;
+        let after: String = eval(&cached, SECOND_CALL)?;
 
         let fresh = copy_state(env_setup, case)?;
         fresh.load(case.between).exec()?;
-        let expected: String = eval(&fresh, "return outcome_of(second(), opts)")?;
-        if after != expected {
+        let expected: String = eval(&fresh, SECOND_CALL)?;
+        // A change between the calls must show in the second call's outcome: else a cache that
+        // missed it would pass.
+        let unseen = if !case.between_shows {
+            None
+        } else {
+            let without = copy_state(env_setup, case)?;
+            Some(eval::<String>(&without, SECOND_CALL)?)
+        };
+        if unseen.as_ref() == Some(&expected) {
+            failures.push(format!(
+                "{}: the change between the calls is not observable ({expected})",
+                case.name
+            ));
+        } else if after != expected {
             failures.push(format!(
                 "{}: got {after:?}, a fresh state gives {expected:?}",
                 case.name
@@ -519,6 +663,49 @@ fn a_new_dag_program_is_compared_table_by_table() -> mlua::Result<()> {
                        end
                        second = first",
             between: "",
+            between_shows: false,
         }],
     )
+}
+
+/// A control loop that calls `Do` with another argument each time (`Do({{'proc_goFloor', {n}}})`):
+/// more programs than the cache keeps lowerings of, each lowered on the one domain lowering
+/// the first call kept, some the same as an earlier one; a procedure changed halfway is seen
+/// by every call after it. Each call's outcome must be what a fresh state gives for it.
+#[test]
+fn a_loop_of_programs_that_differ_is_lowered_as_fresh_states_would() -> mlua::Result<()> {
+    const CHANGE: &str = "proc_park[2] = {{'open'}, {'close'}}";
+    let program = |i: usize| format!("{{{{'proc_goFloor', {{'{}'}}}}, {{'proc_park'}}}}", i % 7);
+    let state = || -> mlua::Result<mlua::Lua> {
+        let lua = elevator()?;
+        lua.load(OUTCOME).exec()?;
+        Ok(lua)
+    };
+    let cached = state()?;
+    let mut failures = Vec::new();
+    for i in 1..=14 {
+        if i == 8 {
+            cached.load(CHANGE).exec()?;
+        }
+        let call = format!("return outcome_of({})", program(i));
+        let got: String = eval(&cached, &call)?;
+        let fresh = state()?;
+        let unchanged: String = eval(&fresh, &call)?;
+        if i >= 8 {
+            fresh.load(CHANGE).exec()?;
+        }
+        let expected: String = eval(&fresh, &call)?;
+        if i >= 8 && expected == unchanged {
+            failures.push(format!(
+                "call {i}: the change is not observable ({expected})"
+            ));
+        }
+        if got != expected {
+            failures.push(format!(
+                "call {i}: got {got:?}, a fresh state gives {expected:?}"
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    Ok(())
 }

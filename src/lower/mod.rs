@@ -203,6 +203,22 @@ impl<'a> Lowerer<'a> {
         lowerer
     }
 
+    /// A lowering of a new program on a kept domain lowering (`lowering_cache`, `Found::Domain`):
+    /// the program's nodes go into arenas that continue `arenas`, that lowering's, which hold
+    /// the procedure bodies; names are looked up in `domain`, which is not changed. Looked up
+    /// there, a name has the kind `read_domain` gave it: that lowering succeeded, so every name
+    /// of the sets was declared.
+    pub fn on_domain(
+        lua: &'a Lua,
+        domain: &'a Domain,
+        interner: &'a mut Interner,
+        arenas: Rc<Program>,
+    ) -> Lowerer<'a> {
+        let mut lowerer = Lowerer::fixed(lua, domain, interner);
+        lowerer.program = Program::continuing(arenas);
+        lowerer
+    }
+
     /// The lowered domain (for `Fixed` lowerings, an empty one).
     pub fn into_parts(self) -> (Program, Domain) {
         let domain = match self.domain {

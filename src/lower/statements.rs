@@ -1,5 +1,5 @@
 //! Programs and statements (SPEC §8; §15 rules 3, 4, 6-8, 12, 13, 19) into the arena
-//! program: the call's program, then every procedure body of `D_proc`, reached or not.
+//! program: the call's program, and every procedure body of `D_proc`, reached or not.
 //!
 //! In: program and statement tables, with the scope they are lowered in. Out: [`StmtId`]s,
 //! and each frame's size. Invariant: a (table, role, depth, frame, scope) is lowered once
@@ -19,17 +19,20 @@ use super::read::{
 use super::{ptr, with_stack, Lowerer, Role, Scope, FORMULA_KEYWORDS, MAX_ARGS, MAX_NESTING};
 
 impl Lowerer<'_> {
-    /// Lowers the program of a call and then every procedure body; returns the root and the
-    /// size of the root's frame.
-    pub fn lower_all(
-        &mut self,
-        program: &Value,
-        bodies: Vec<(Value, String, Vec<StrId>)>,
-    ) -> Result<(StmtId, usize)> {
+    /// Lowers the program of a call (frame 0); returns the root and the size of its frame.
+    /// A fresh lowering lowers the program before the procedure bodies ([`Self::lower_bodies`]),
+    /// so that an error in both is reported from the program, as the reference does.
+    pub fn lower_program(&mut self, program: &Value) -> Result<(StmtId, usize)> {
         self.frame = 0;
         self.frame_size = 0;
         let root = self.body(program, &Scope::default(), "program", 1)?;
-        let root_frame = self.frame_size;
+        Ok((root, self.frame_size))
+    }
+
+    /// Lowers every procedure body of `D_proc` (frame `i + 1` for the `i`-th), reached or not,
+    /// into the domain's procedures. No body shares a memo entry with the program (the frame
+    /// is part of the key), so the bodies lower the same after any program.
+    pub fn lower_bodies(&mut self, bodies: Vec<(Value, String, Vec<StrId>)>) -> Result<()> {
         for (i, (body, path, params)) in bodies.into_iter().enumerate() {
             self.frame = i as u32 + 1;
             self.frame_size = params.len();
@@ -43,7 +46,7 @@ impl Lowerer<'_> {
             decl.body = stmt;
             decl.frame_size = frame_size;
         }
-        Ok((root, root_frame))
+        Ok(())
     }
 
     /// A program or a statement (SPEC §8: which one a table is).

@@ -49,32 +49,44 @@ pub enum CheckStep {
     Env(c_int, Expected),
 }
 
-/// Whether every step of a lowering check gives again what it gave, in one pass over the C
-/// API with no Lua code run. `None` when env has a metatable now (ordinary indexing could run
-/// its metamethods: the check's Lua loop, `unchanged` in `api.lua`, decides then) or the
-/// stack has no room.
-pub fn reads_unchanged(lua: &Lua, reads: &Table, env: &Table, steps: &[CheckStep]) -> Option<bool> {
+/// The reads of one part of a kept lowering: its reads list and the steps over its slots.
+pub type CheckPart<'a> = (&'a Table, &'a [CheckStep]);
+
+/// How many of `parts`, from the first, give again what they gave at every step (all of them:
+/// `parts.len()`; the pass stops at the first that does not), in one pass over the C API with
+/// no Lua code run. `None` when env has a metatable now (ordinary indexing could run its
+/// metamethods: the check's Lua loop, `unchanged` in `api.lua`, decides then) or the stack
+/// has no room.
+pub fn reads_unchanged(lua: &Lua, parts: &[CheckPart], env: &Table) -> Option<usize> {
     lua.exec_raw_lua(|raw| {
         let state = raw.state();
-        // SAFETY: room is made for the reads list, env and what `replay_at` piles above
-        // them (lua_checkstack fails without raising); both tables are pushed, and the stack
-        // is restored before returning. `replay_at` cannot raise (see there).
+        // SAFETY: room is made for a reads list, env and what `replay_at` piles above them
+        // (lua_checkstack fails without raising); for each part both tables are pushed on the
+        // stack as it was, and the stack is restored before returning. `replay_at` cannot
+        // raise (see there).
         unsafe {
             let top = ffi::lua_gettop(state);
             if ffi::lua_checkstack(state, PILE + 6) == 0 {
                 return None;
             }
-            if raw.push(reads).is_err() || raw.push(env).is_err() {
+            let mut unchanged = 0;
+            for (reads, steps) in parts {
                 ffi::lua_settop(state, top);
-                return None;
+                if raw.push(*reads).is_err() || raw.push(env).is_err() {
+                    ffi::lua_settop(state, top);
+                    return None;
+                }
+                if unchanged == 0 && has_metatable(state, top + 2) {
+                    ffi::lua_settop(state, top);
+                    return None;
+                }
+                if !replay_at(state, top + 1, top + 2, steps) {
+                    break;
+                }
+                unchanged += 1;
             }
-            let result = if has_metatable(state, top + 2) {
-                None
-            } else {
-                Some(replay_at(state, top + 1, top + 2, steps))
-            };
             ffi::lua_settop(state, top);
-            result
+            Some(unchanged)
         }
     })
 }
@@ -92,6 +104,9 @@ const PILE: c_int = 24;
 /// type queries, `lua_topointer`, `lua_to*` on values of the matching type and `lua_next`
 /// over a table not modified, with the keys it gave, are made: none can raise an error. The
 /// slots are those of the reads list the steps were made for.
+// Not inlined: inlined into the loop over the parts of `reads_unchanged`, it took 750 more
+// instructions per paper-elevator `Do` on Lua 5.4 (190 005 against 189 260, callgrind).
+#[inline(never)]
 unsafe fn replay_at(
     state: *mut ffi::lua_State,
     reads: c_int,

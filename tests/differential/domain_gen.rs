@@ -2,8 +2,8 @@
 //!
 //! In: a sequence of choices (numbers that proptest draws and shrinks). Out: the text of a
 //! runnable domain file that declares `D_fluents`, `D_act`, `D_proc` and their tables, and
-//! sets `CASE_PROGRAM`, `CASE_S`, `CASE_OPTS`, `CASE_FORMULAS`, `CASE_ATOMS` and
-//! `CASE_SITUATIONS` for the differential harness. Invariant: the same choices give the same
+//! sets `CASE_PROGRAM`, `CASE_S`, `CASE_OPTS`, `CASE_FORMULAS`, `CASE_ATOMS`,
+//! `CASE_SITUATIONS` and `CASE_PROGRAM2` for the differential harness. Invariant: the same choices give the same
 //! text, and smaller choices give simpler text (a choice past the end of the sequence is 0,
 //! the simplest option), so proptest's shrinking of the sequence shrinks the case.
 //!
@@ -178,6 +178,10 @@ impl Generator<'_, '_> {
         let _ = writeln!(out, "CASE_ATOMS = {{{}}}", atoms.join(", "));
         let situations: Vec<String> = (0..2).map(|_| self.situation()).collect();
         let _ = writeln!(out, "CASE_SITUATIONS = {{{}}}", situations.join(", "));
+        // Drawn last, so that the choices before it give the cases they gave before it was
+        // added: a second program, which the harness runs after the first in the same state.
+        let second = self.program(3, &[]);
+        let _ = writeln!(out, "CASE_PROGRAM2 = {second}");
         out
     }
 

@@ -74,6 +74,13 @@ for i, s in ipairs(situations) do
     function(b) return call(b.Do, CASE_PROGRAM, s, CASE_OPTS) end)
 end
 
+-- A second program in the same state, after the first: native lowers it on the domain lowering
+-- the first call kept (src/lowering_cache.rs, Found::Domain) when that call lowered without error.
+if CASE_PROGRAM2 ~= nil then
+  both("Do(CASE_PROGRAM2, CASE_S, CASE_OPTS) after CASE_PROGRAM", { CASE_PROGRAM2, CASE_S, CASE_OPTS },
+    function(b) return call(b.Do, CASE_PROGRAM2, CASE_S, CASE_OPTS) end)
+end
+
 both("golog.solutions(CASE_PROGRAM, CASE_S, CASE_OPTS), first " .. N_SOLUTIONS,
   { CASE_PROGRAM, CASE_S, CASE_OPTS }, function(b)
     local ok, iterator = pcall(b.solutions, CASE_PROGRAM, CASE_S, CASE_OPTS)
