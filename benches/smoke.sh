@@ -33,9 +33,12 @@ for c in "paper_elevator first 3" "paper_elevator all 3" "elevator first 1" "ele
       check "$h" benches/lua/runner.lua --impl native "$workload" "$size" "$mode"
   done
 done
-# The phase probe (benches/README.md, Figures): one batch, its check, on each host.
+# The phase probe (benches/README.md, Figures): one batch, its check, on each host; then the
+# varying programs.
 for h in $HOSTS; do
   command -v "$h" >/dev/null && [ -f "target/modules/$(host_dir "$h")/golog.so" ] || continue
   check "$h" benches/lua/do_batches.lua 1
+  # Eight programs in turn, each lowered on the kept domain lowering: every floor's trace checked.
+  check "$h" benches/lua/do_batches.lua 8 "" varying
 done
 exit $status
