@@ -577,6 +577,39 @@ const COPY_CASES: &[CopyCase] = &[
         between_shows: false,
     },
     CopyCase {
+        name: "env's __index calls Do with a third program while the domain's reads are checked",
+        programs: "opts = {env = setmetatable({}, {__index = function(_, k)
+                     if k == 'D_act' and armed then armed = false; Do({{'proc_park'}}, {}, opts) end
+                     return _G[k]
+                   end})}
+                   function first() return {{'proc_control'}} end
+                   function second() armed = true; return {{'proc_serve', {'3'}}} end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "env's __index calls Do with the second program itself while its reads are checked",
+        programs: "opts = {env = setmetatable({}, {__index = function(_, k)
+                     if k == 'D_act' and armed then armed = false; Do(prog_now, {}, opts) end
+                     return _G[k]
+                   end})}
+                   function first() return {{'proc_control'}} end
+                   function second() prog_now = {{'proc_serve', {'5'}}}; armed = true; return prog_now end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
+        name: "env's __index changes a procedure while the domain's reads are checked",
+        programs: "opts = {env = setmetatable({}, {__index = function(_, k)
+                     if k == 'D_act' and armed then armed = false; proc_serve[2][4] = nil end
+                     return _G[k]
+                   end})}
+                   function first() return {{'proc_control'}} end
+                   function second() armed = true; return {{'proc_serve', {'3'}}} end",
+        between: "",
+        between_shows: false,
+    },
+    CopyCase {
         name: "another program in another env",
         programs: "other = setmetatable({}, {__index = _G})
                    other.proc_park = {name = 'park', {}, {{'open'}}}
