@@ -298,6 +298,49 @@ fn solutions_iterator_keeps_its_snapshot_when_the_cache_is_reused() -> mlua::Res
     Ok(())
 }
 
+/// `golog.solutions` of a program lowered on a kept domain lowering (after a `Do` of another
+/// program) gives every execution that program gives as a state's first call, in the same
+/// order, and an iterator still running keeps its lowering while other programs are lowered
+/// on the same domain.
+#[test]
+fn solutions_of_a_program_lowered_on_the_kept_domain() -> mlua::Result<()> {
+    const PROGRAMS: &str = r#"
+        function all(program)
+          local seen = {}
+          for s in golog.solutions(program, {}) do seen[#seen + 1] = trace(s) end
+          return table.concat(seen, " | ")
+        end
+        choice = {{'#', {'proc_serve', {'3'}}, {'proc_serve', {'5'}}}, {'proc_park'}}
+        doors = {{'#', {'open'}, {'close'}}, {'proc_park'}}
+    "#;
+    let cached = state(PROGRAMS)?;
+    let got: (String, String) = eval(
+        &cached,
+        r#"
+        Do({{'proc_control'}}, {})
+        local choice_all = all(choice)
+        local it = golog.solutions(doors, {})
+        local seen = {trace(it())}
+        for k = 0, 7 do Do({{'proc_goFloor', {tostring(k)}}}, {}) end
+        for s in it do seen[#seen + 1] = trace(s) end
+        return choice_all, table.concat(seen, " | ")
+        "#,
+    )?;
+    let first_call = |program: &str| -> mlua::Result<String> {
+        eval(&state(PROGRAMS)?, &format!("return all({program})"))
+    };
+    assert_eq!(got.0, first_call("choice")?);
+    assert_eq!(got.1, first_call("doors")?);
+    for executions in [&got.0, &got.1] {
+        assert_eq!(
+            executions.matches(" | ").count(),
+            1,
+            "two executions: {executions}"
+        );
+    }
+    Ok(())
+}
+
 /// The Lua strings of a reused lowering's own names are kept from one call to the next
 /// (lua_host.rs, `BaseStrings`), while a string a search makes (here from an effect axiom) is
 /// its own: a `Do` that runs between two steps of a `solutions` iterator over the same
