@@ -128,3 +128,90 @@ fn the_reference_says_not_enough_memory_too() -> Result<()> {
     fails_within_on(lua, "reference", r#"{{"look"}}"#, 16 * 1024)?;
     Ok(())
 }
+
+/// A program lowered on a kept domain lowering (src/lowering_cache.rs, `Found::Domain`), with
+/// Lua's memory running out at every point of that path in turn: the limit starts at what the
+/// state uses and rises 64 bytes an attempt, each attempt a new program (so none is kept
+/// from the one before). Each call succeeds or raises `golog: not enough memory` (after an
+/// axiom's prefix when the axiom's own code ran out); once the
+/// limit is lifted, the same program table gives what it gives as a fresh state's first call.
+/// Within the first [`EDGE`] bytes, Lua may have no room to start the call (mlua's callback
+/// reserves a userdata for its errors) or to put the caller's position before the message:
+/// Lua's own `not enough memory` is raised then, and is accepted there only (README.md,
+/// Decisions).
+/// How far above what the state uses a call may fail with Lua's own message.
+const EDGE: usize = 1024;
+
+#[test]
+fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Result<()> {
+    const PROGRAM: &str =
+        "return {{'proc_goFloor', {tostring(ATTEMPT % 7)}}, {'proc_serve', {'3'}}, {'proc_park'}}";
+    let lua = native_common::elevator()?;
+    let _: Value = lua.load("return Do({{'proc_control'}}, {})").eval()?;
+    let attempt: Function = lua
+        .load("return function(program, s) return pcall(Do, program, s) end")
+        .eval()?;
+    let (mut failed, mut succeeded, mut not_started, mut at_the_edge) = (0, 0, 0, 0);
+    for n in 0..256 {
+        lua.globals().set("ATTEMPT", n)?;
+        let program: Table = lua.load(PROGRAM).eval()?;
+        // The call's arguments are made before the limit: only `Do` runs under it.
+        let s = lua.create_table()?;
+        lua.gc_collect()?;
+        lua.gc_collect()?;
+        let margin = 64 * n;
+        lua.set_memory_limit(lua.used_memory() + margin)?;
+        let result = attempt.call::<(bool, Value)>((program.clone(), s));
+        lua.set_memory_limit(0)?;
+        let (ok, error) = match result {
+            Ok(outcome) => outcome,
+            // Within the smallest limits the call cannot start (mlua's call, or `pcall`
+            // itself, has no room): nothing of golog ran.
+            Err(mlua::Error::MemoryError(_)) => {
+                not_started += 1;
+                continue;
+            }
+            Err(other) => return Err(other),
+        };
+        if ok {
+            succeeded += 1;
+        } else {
+            failed += 1;
+            let message = match error {
+                Value::String(s) => s.to_string_lossy(),
+                other => format!("{other:?}"),
+            };
+            if margin < EDGE && message == "not enough memory" {
+                at_the_edge += 1;
+            } else {
+                // From golog, or from an axiom's own Lua code (then after the axiom's prefix,
+                // `golog: down.Poss(0): not enough memory`).
+                assert!(
+                    message.starts_with("golog: ")
+                        && message.ends_with("not enough memory")
+                        && !message.contains("internal error"),
+                    "within {margin} bytes: {message}"
+                );
+            }
+        }
+        lua.globals().set("program", program)?;
+        let got: String = lua.load("return trace((Do(program, {})))").eval()?;
+        let fresh = native_common::elevator()?;
+        fresh.globals().set("ATTEMPT", n)?;
+        let expected: String = fresh
+            .load(format!(
+                "program = (function() {PROGRAM} end)(); return trace((Do(program, {{}})))"
+            ))
+            .eval()?;
+        assert_eq!(
+            got, expected,
+            "within {margin} bytes: after the limit is lifted"
+        );
+    }
+    assert!(
+        failed > 0 && succeeded > 0,
+        "the limits reached both sides: {failed} failed ({at_the_edge} with Lua's own message), \
+         {succeeded} succeeded ({not_started} could not start)"
+    );
+    Ok(())
+}
