@@ -228,19 +228,21 @@ end
 local axiom_depth = 0
 local axiom_env = nil -- the env of the Do/solutions whose axiom runs, or nil
 
+-- Nothing between the depth's increment and its decrement allocates (the axiom's one result
+-- goes into a local, not a table): memory running out there would leave the depth raised,
+-- and every later Do of the state refused.
 local function call_axiom(origin, env, fn, ...)
   local saved_env = axiom_env
   axiom_depth = axiom_depth + 1
   if env ~= nil then axiom_env = env end
-  local results = { pcall(fn, ...) }
+  local ok, result = pcall(fn, ...)
   axiom_depth = axiom_depth - 1
   axiom_env = saved_env
-  if not results[1] then
-    local e = results[2]
-    local text = getmetatable(e) == GologError and e.msg or safe_tostring(e)
+  if not ok then
+    local text = getmetatable(result) == GologError and result.msg or safe_tostring(result)
     raise(origin .. ": " .. text)
   end
-  return results[2]
+  return result
 end
 
 -- }====================================================================

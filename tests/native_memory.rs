@@ -215,3 +215,45 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
     );
     Ok(())
 }
+
+/// The reference under a memory limit that rises 64 bytes an attempt, from what the state
+/// uses: each `Do` of the paper's program succeeds or fails, and once the limit is lifted the
+/// state gives the paper's trace again. (Memory running out just after an axiom returned
+/// used to leave the reference marked as inside an axiom, refusing every later `Do`.)
+#[test]
+fn the_reference_stays_usable_wherever_memory_runs_out() -> Result<()> {
+    let lua = Lua::new();
+    let package: Table = lua.globals().get("package")?;
+    let path: String = package.get("path")?;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lua");
+    package.set("path", format!("{}/?.lua;{path}", dir.display()))?;
+    lua.load(native_common::TRACE).exec()?;
+    lua.load(include_str!("../examples/elevator.lua")).exec()?;
+    let backend: String = lua.load("return require('golog').backend").eval()?;
+    assert_eq!(backend, "reference");
+    let paper: String = lua
+        .load("return trace((Do({{'proc_control'}}, {})))")
+        .eval()?;
+    let attempt: Function = lua
+        .load("return function(program, s) return pcall(Do, program, s) end")
+        .eval()?;
+    let mut failed = 0;
+    for n in 0..400 {
+        let program: Table = lua.load("return {{'proc_control'}}").eval()?;
+        let s = lua.create_table()?;
+        lua.gc_collect()?;
+        lua.gc_collect()?;
+        lua.set_memory_limit(lua.used_memory() + 64 * n)?;
+        let result = attempt.call::<(bool, Value)>((program, s));
+        lua.set_memory_limit(0)?;
+        if !matches!(result, Ok((true, _))) {
+            failed += 1;
+        }
+        let again: String = lua
+            .load("return trace((Do({{'proc_control'}}, {})))")
+            .eval()?;
+        assert_eq!(again, paper, "after a limit of {} more bytes", 64 * n);
+    }
+    assert!(failed > 0, "no limit made a call fail");
+    Ok(())
+}
