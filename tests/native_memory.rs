@@ -113,13 +113,19 @@ fn a_situation_table_that_does_not_fit_is_an_error() -> Result<()> {
     Ok(())
 }
 
-#[test]
-fn the_reference_says_not_enough_memory_too() -> Result<()> {
+/// A plain Lua state whose `require "golog"` finds the reference (lua/golog.lua).
+fn reference_state() -> Result<Lua> {
     let lua = Lua::new();
     let package: Table = lua.globals().get("package")?;
     let path: String = package.get("path")?;
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lua");
     package.set("path", format!("{}/?.lua;{path}", dir.display()))?;
+    Ok(lua)
+}
+
+#[test]
+fn the_reference_says_not_enough_memory_too() -> Result<()> {
+    let lua = reference_state()?;
     let backend: String = lua.load("return require('golog').backend").eval()?;
     assert_eq!(backend, "reference");
     // Fewer tuples: the reference checks a value for duplicates in O(F^2). 2000 tuples still
@@ -222,11 +228,7 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
 /// used to leave the reference marked as inside an axiom, refusing every later `Do`.)
 #[test]
 fn the_reference_stays_usable_wherever_memory_runs_out() -> Result<()> {
-    let lua = Lua::new();
-    let package: Table = lua.globals().get("package")?;
-    let path: String = package.get("path")?;
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("lua");
-    package.set("path", format!("{}/?.lua;{path}", dir.display()))?;
+    let lua = reference_state()?;
     lua.load(native_common::TRACE).exec()?;
     lua.load(include_str!("../examples/elevator.lua")).exec()?;
     let backend: String = lua.load("return require('golog').backend").eval()?;
