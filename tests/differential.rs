@@ -13,17 +13,18 @@
 //! The number of cases is `PROPTEST_CASES` (default 1500, a few minutes in CI);
 //! `PROPTEST_CASES=100000 cargo test --release --test differential` runs a long campaign.
 
+#[path = "differential/backends.rs"]
+mod backends;
 #[path = "differential/domain_gen.rs"]
 mod domain_gen;
 
 use std::cell::Cell;
 
-use mlua::{Lua, Table};
+use mlua::Table;
 use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
-const REFERENCE_SOURCE: &str = include_str!("../lua/golog.lua");
 const HARNESS_SOURCE: &str = include_str!("differential/harness.lua");
 const DEFAULT_CASES: u32 = 1500;
 /// How many executions of `golog.solutions` each case compares.
@@ -47,17 +48,12 @@ struct Row {
 
 /// Runs a generated domain file on both backends; returns every compared call.
 fn run_both(source: &str) -> mlua::Result<Vec<Row>> {
-    let lua = Lua::new();
-    let native = golog::register(&lua)?;
-    let reference: Table = lua
-        .load(REFERENCE_SOURCE)
-        .set_name("@lua/golog.lua")
-        .call(())?;
-    lua.load(source).set_name("=generated domain").exec()?;
-    let rows: Table = lua
+    let both = backends::BothBackends::new(source)?;
+    let rows: Table = both
+        .lua
         .load(HARNESS_SOURCE)
         .set_name("@tests/differential/harness.lua")
-        .call((reference, native, N_SOLUTIONS))?;
+        .call((both.reference, both.native, N_SOLUTIONS, both.canon))?;
     let mut result = Vec::new();
     for row in rows.sequence_values::<Table>() {
         let row = row?;
