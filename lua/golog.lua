@@ -65,6 +65,9 @@ end
 -- tostring that cannot raise: an error object's __tostring may itself raise or return a
 -- non-string.
 local function safe_tostring(v)
+  -- A string as it is: calling tostring could itself run out of memory on a host without an
+  -- emergency collection (Lua 5.1), and Lua's own "not enough memory" is a string.
+  if type(v) == "string" then return v end
   local ok, text = pcall(tostring, v)
   if ok and type(text) == "string" then return text end
   return "(an error object of type " .. type(v) .. ")"
@@ -229,8 +232,9 @@ local axiom_depth = 0
 local axiom_env = nil -- the env of the Do/solutions whose axiom runs, or nil
 
 -- Nothing between the depth's increment and its decrement allocates (the axiom's one result
--- goes into a local, not a table): memory running out there would leave the depth raised,
--- and every later Do of the state refused.
+-- goes into a local, not a table), except the call of pcall itself, which may need Lua's
+-- stack to grow: memory running out there raises before pcall protects anything, with the
+-- depth raised, and `protect` below puts it back.
 local function call_axiom(origin, env, fn, ...)
   local saved_env = axiom_env
   axiom_depth = axiom_depth + 1
@@ -1415,18 +1419,28 @@ local function prepare(program, s, opts, fname)
   return new_machine(domain, root, start, limits)
 end
 
+-- pcall(f, ...), which on an error also puts the axiom depth and env back as they were when
+-- it was called (an error raised as call_axiom calls pcall, such as memory running out, left
+-- them as for the axiom; without this, every later Do of the state would be refused).
+local function protect(f, ...)
+  local depth, env = axiom_depth, axiom_env
+  local ok, a, b = pcall(f, ...)
+  if not ok then axiom_depth, axiom_env = depth, env end
+  return ok, a, b
+end
+
 -- A public function: runs `impl` protected and raises its error at the caller's position.
 -- `two_results` for Do (s2, failure); the others return exactly one value.
 local function public(impl, two_results)
   if two_results then
     return function(...)
-      local ok, a, b = pcall(impl, ...)
+      local ok, a, b = protect(impl, ...)
       if not ok then rethrow(a) end
       return a, b
     end
   end
   return function(...)
-    local ok, a = pcall(impl, ...)
+    local ok, a = protect(impl, ...)
     if not ok then rethrow(a) end
     return a
   end
@@ -1441,7 +1455,7 @@ end
 M.Do = public(do_search, true)
 
 function M.solutions(program, s, opts)
-  local ok, machine = pcall(prepare, program, s, opts, "solutions")
+  local ok, machine = protect(prepare, program, s, opts, "solutions")
   if not ok then rethrow(machine) end
   local started, finished = false, false
   local function next_execution()
@@ -1453,7 +1467,7 @@ function M.solutions(program, s, opts)
   end
   return function()
     if finished then return nil end
-    local ok_step, s2 = pcall(next_execution)
+    local ok_step, s2 = protect(next_execution)
     if not ok_step then
       if getmetatable(s2) == GologError and s2.msg == "golog: Do called from inside an axiom" then
         rethrow(s2) -- the iterator stays usable outside the axiom

@@ -5,7 +5,8 @@
 #     corpus on both backends, the differential property tests and the hostile-input suite.
 #  2. The hostile-input suite's deep-nesting tests again on an unoptimized build, and the
 #     differential property tests and the out-of-memory tests again under embedded Lua 5.1 and
-#     LuaJIT builds.
+#     LuaJIT builds (the memory-limit sweep of random cases under Lua 5.1 only: it is reported
+#     as skipped under LuaJIT, docs/luajit-memory-limit.md).
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit, and
 #     on native under luajit -joff.
@@ -56,11 +57,19 @@ if ! grep -Eq "test result: ok\. [1-9][0-9]* passed" "$unoptimized_log"; then
 fi
 rm -f "$unoptimized_log"
 
+# The memory-limit sweep of random cases (tests/differential_memory.rs) runs under Lua 5.4 and
+# 5.1, not under the embedded LuaJIT: that LuaJIT crashes under mlua's memory limit without
+# golog (docs/luajit-memory-limit.md), so it is reported as skipped.
 for host in lua51 luajit; do
+  memory_sweep=(--test differential_memory)
+  if [ "$host" = luajit ]; then memory_sweep=(); fi
   section "differential property tests, running out of memory and the lowering cache (embedded $host)"
   PROPTEST_CASES="${PROPTEST_CASES:-500}" cargo test --no-default-features \
-    --features "$host,vendored" --test differential --test native_memory --test native_lowering_cache
+    --features "$host,vendored" --test differential "${memory_sweep[@]}" --test native_memory \
+    --test native_lowering_cache
 done
+echo "== SKIPPED: tests/differential_memory.rs under embedded LuaJIT (docs/luajit-memory-limit.md)"
+skipped+=("differential_memory under embedded LuaJIT (an upstream crash, docs/luajit-memory-limit.md)")
 
 for host in lua51 lua54 luajit; do
   section "build the module for $host"

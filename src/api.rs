@@ -68,6 +68,9 @@ fn entry_one(lua: &Lua, body: impl FnOnce() -> Result<Value>) -> mlua::Result<(b
 /// Runs `body` with room on the stack and no panic escaping: its result, or the message of
 /// its error (or of a caught panic) as a Lua value.
 fn run<T>(lua: &Lua, body: impl FnOnce() -> Result<T>) -> std::result::Result<T, Value> {
+    if !crate::protected::reserve_stack(lua) {
+        return Err(message(lua, &Error::OutOfMemory.to_string()));
+    }
     match with_stack(|| catch_unwind(AssertUnwindSafe(body))) {
         Ok(Ok(result)) => Ok(result),
         Ok(Err(error)) => {

@@ -46,6 +46,16 @@ pub use strings::BaseStrings;
 pub fn host_error(e: mlua::Error) -> Error {
     match e {
         mlua::Error::MemoryError(_) => Error::OutOfMemory,
+        // `lua_checkstack` failed (ours or mlua's): the stack could not grow. Lua's stack
+        // limit (1 000 000 slots; 65 500 on LuaJIT) is far past what our nesting reaches (the
+        // C-call limit, a "C stack overflow", comes first), so the stack's memory could not
+        // be allocated (README.md, Decisions).
+        mlua::Error::StackError => Error::OutOfMemory,
+        // LUA_ERRERR: the error handler of one of mlua's calls (its traceback) failed. It
+        // cannot allocate the traceback when memory has run out (found on LuaJIT); the
+        // other cause, a stack overflow while handling a stack overflow, is past the C-call
+        // limit that raises "C stack overflow" first.
+        mlua::Error::RuntimeError(m) if m == "error in error handling" => Error::OutOfMemory,
         // Lua's "C stack overflow" / "stack overflow", met where the nesting hit the limit.
         mlua::Error::RuntimeError(m)
             if m.lines()
@@ -361,7 +371,10 @@ impl LuaHost {
                     if ffi::lua_type(state, -1) != ffi::LUA_TSTRING
                         && raw.push(&self.message_of).is_ok()
                     {
-                        ffi::lua_rotate(state, -2, 1);
+                        // lua_insert, not lua_rotate: on Lua 5.1 and LuaJIT mlua-sys makes
+                        // lua_rotate of a luaL_checkstack, which can raise (when the stack
+                        // cannot grow) outside any pcall.
+                        ffi::lua_insert(state, -2);
                         ffi::lua_pcall(state, 1, 1, 0);
                     }
                     Err(string_at(state, -1))
@@ -729,5 +742,10 @@ mod tests {
         // Only the first line counts: a traceback naming a function is not an overflow.
         let named = mlua::Error::RuntimeError("boom\n\tin function 'stack overflow'".into());
         assert!(matches!(host_error(named), Error::Host(_)));
+    }
+
+    #[test]
+    fn a_stack_that_cannot_grow_is_memory_running_out() {
+        assert_eq!(host_error(mlua::Error::StackError), Error::OutOfMemory);
     }
 }

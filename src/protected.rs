@@ -32,7 +32,11 @@ fn run_job_key() -> *const c_void {
 type Job<'a> = &'a mut dyn FnMut(*mut ffi::lua_State);
 
 /// The C function every protected job runs in: its first argument is a light userdata
-/// pointing at the `Job`; the other arguments are left at indices 1.. for the job.
+/// pointing at the `Job`; the other arguments are left at indices 1.. for the job. Lua calls
+/// it, as every C function, with at least LUA_MINSTACK (20) free stack slots, which is all
+/// the room a job uses: a job makes sure of none (mlua-sys's `luaL_checkstack` on Lua 5.1 and
+/// LuaJIT asks for LUA_MINSTACK more than it is given, so that where memory has run out it
+/// raises "stack overflow").
 ///
 /// # Safety
 /// Called only by [`protected`]'s `lua_pcall`, with a pointer to a live `Job` first.
@@ -90,7 +94,7 @@ unsafe fn push_run_job(state: *mut ffi::lua_State) -> bool {
 ///
 /// # Safety
 /// `job` must own nothing with a destructor (a Lua error unwinds out of it without running
-/// drops) and may use the stack only from index 1 up, with the room it makes sure of itself.
+/// drops) and may use the stack only from index 1 up, at most LUA_MINSTACK slots (see `run_job`).
 pub unsafe fn protected(
     lua: &Lua,
     arg: Option<&Table>,
@@ -132,4 +136,31 @@ pub unsafe fn protected(
         ffi::lua_settop(state, top);
         value
     })
+}
+
+/// Free stack slots [`reserve_stack`] makes sure of: twice LUA_MINSTACK and some, so that
+/// mlua-sys's compatibility shims find room without growing the stack (see there).
+const RESERVED_SLOTS: c_int = 48;
+
+/// Makes sure the current Lua stack has [`RESERVED_SLOTS`] free slots, on Lua 5.1 and
+/// LuaJIT; false when it cannot grow (memory has run out). Called as each of golog's
+/// functions starts, before anything else (api.rs, `run`).
+///
+/// Why: on Lua 5.1 and LuaJIT, mlua-sys builds `lua_rotate`, `lua_copy` and others of a
+/// `luaL_checkstack` that asks for LUA_MINSTACK more slots than it needs, and raises "stack
+/// overflow" when the stack cannot grow, also where mlua calls them outside a `pcall` (its
+/// protected calls, the end of a callback). With memory running out, that surfaced as
+/// `stack overflow (not enough stack slots available)` and could crash LuaJIT's unwinder
+/// (tests/differential_memory.rs). Growing the stack here, where failing is a clean `golog:
+/// not enough memory`, leaves those checks nothing to grow. (Lua 5.1's collector keeps the
+/// room made; LuaJIT's shrinks a stack only to half, never below 48 slots.) Lua 5.4's own
+/// `lua_rotate` needs no room, and this is skipped there.
+pub fn reserve_stack(lua: &Lua) -> bool {
+    if cfg!(feature = "lua54") {
+        return true;
+    }
+    // SAFETY: lua_checkstack on the current thread's state pushes nothing. On LuaJIT and
+    // the Lua 5.1 mlua vendors it returns 0 instead of raising when the stack cannot grow;
+    // stock Lua 5.1 (the module) raises out of memory there, as in mlua's own checks.
+    unsafe { lua.exec_raw_lua(|raw| ffi::lua_checkstack(raw.state(), RESERVED_SLOTS) != 0) }
 }

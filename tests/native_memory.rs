@@ -259,3 +259,69 @@ fn the_reference_stays_usable_wherever_memory_runs_out() -> Result<()> {
     assert!(failed > 0, "no limit made a call fail");
     Ok(())
 }
+
+/// Memory running out as the reference calls `pcall` for an axiom (Lua's stack may have to
+/// grow for that call) raises before that `pcall` protects anything, with the axiom depth
+/// already raised. Simulated here by a `pcall` that raises once, before it calls `down.Poss`
+/// (the reference keeps the global `pcall` it finds when it loads): the `Do` fails, and the
+/// next one must run, not be refused as "called from inside an axiom" (found on LuaJIT by
+/// tests/differential_memory.rs).
+#[test]
+fn the_reference_stays_usable_when_an_axiom_call_fails_before_its_pcall() -> Result<()> {
+    let lua = reference_state()?;
+    lua.load(native_common::TRACE).exec()?;
+    lua.load(
+        r#"
+        local real_pcall = pcall
+        pcall = function(f, ...)
+          if FAIL_BEFORE ~= nil and f == FAIL_BEFORE then
+            FAIL_BEFORE = nil
+            error("not enough memory", 0)
+          end
+          return real_pcall(f, ...)
+        end
+        "#,
+    )
+    .exec()?;
+    lua.load(include_str!("../examples/elevator.lua")).exec()?;
+    let (first, message, again, raised): (bool, String, String, bool) = lua
+        .load(
+            r#"
+            FAIL_BEFORE = down.Poss
+            local ok, message = pcall(Do, {{"proc_control"}}, {})
+            local raised = FAIL_BEFORE == nil
+            return ok, message, trace((Do({{"proc_control"}}, {}))), raised
+            "#,
+        )
+        .eval()?;
+    assert!(raised, "the reference called down.Poss through pcall");
+    assert!(!first, "the Do whose axiom call failed fails");
+    assert_eq!(message, "golog: not enough memory");
+    assert_eq!(
+        again,
+        "down(3) turnoff(3) open close up(5) turnoff(5) open close down(0) open"
+    );
+    // The same in a step of a `golog.solutions` iterator: the step fails, the iterator then
+    // returns nil (SPEC §15 rule 28), and a new `Do` runs.
+    let (step, after, again, raised): (bool, Value, String, bool) = lua
+        .load(
+            r#"
+            local next_s2 = require("golog").solutions({{"proc_control"}}, {})
+            FAIL_BEFORE = down.Poss
+            local ok = pcall(next_s2)
+            local raised = FAIL_BEFORE == nil
+            return ok, next_s2(), trace((Do({{"proc_control"}}, {}))), raised
+            "#,
+        )
+        .eval()?;
+    assert!(raised && !step, "the step whose axiom call failed fails");
+    assert!(
+        after.is_nil(),
+        "the iterator ends after its error: {after:?}"
+    );
+    assert_eq!(
+        again,
+        "down(3) turnoff(3) open close up(5) turnoff(5) open close down(0) open"
+    );
+    Ok(())
+}

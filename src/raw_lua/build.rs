@@ -85,11 +85,12 @@ fn build_list(
     // SAFETY: `protected` runs the closure under lua_pcall, so running out of memory while a
     // table or string is made unwinds (longjmp) to its pcall, not past a Rust frame with a
     // destructor: the closure owns nothing, and `addresses` has room for every push (no
-    // allocation inside). Three stack slots are made sure of (the list, a tuple, a term);
-    // the list is left on the stack as the result. Indices are within the lengths given.
+    // allocation inside). It uses three stack slots (the list, a tuple, a term), within the
+    // LUA_MINSTACK (20) free slots Lua gives the C function it runs in (see
+    // `protected::run_job`); the list is left on the stack as the result. Indices are within
+    // the lengths given.
     let list = unsafe {
         protected(lua, None, |state| {
-            ffi::luaL_checkstack(state, 3, std::ptr::null());
             ffi::lua_createtable(state, size_hint(tuples.len()), 0);
             for (i, tuple) in tuples.iter().enumerate() {
                 push_terms_table(state, tuple, interner);
@@ -121,11 +122,11 @@ pub fn move_situation(
 ) -> mlua::Result<()> {
     // SAFETY: `protected` runs the closure under lua_pcall with the table at index 1, so
     // running out of memory while a table or string is made unwinds (longjmp) to its pcall,
-    // not past a Rust frame with a destructor: the closure owns nothing. Three stack slots
-    // are made sure of (an entry, its arguments, a term); nothing is left on the stack.
+    // not past a Rust frame with a destructor: the closure owns nothing. It uses three stack
+    // slots (an entry, its arguments, a term), within the LUA_MINSTACK free slots of the C
+    // function it runs in (see `protected::run_job`); nothing is left on the stack.
     unsafe {
         protected(lua, Some(table), |state| {
-            ffi::luaL_checkstack(state, 3, std::ptr::null());
             for i in (keep + 1..=len).rev() {
                 ffi::lua_pushnil(state);
                 ffi::lua_rawseti(state, 1, i as ffi::lua_Integer);
