@@ -1454,9 +1454,10 @@ end
 
 M.Do = public(do_search, true)
 
-function M.solutions(program, s, opts)
-  local ok, machine = protect(prepare, program, s, opts, "solutions")
-  if not ok then rethrow(machine) end
+-- The iterator of M.solutions; made under `protect` as a whole, since making its closures
+-- can run out of memory too.
+local function new_iterator(program, s, opts)
+  local machine = prepare(program, s, opts, "solutions")
   local started, finished = false, false
   local function next_execution()
     refuse_inside_axiom()
@@ -1478,6 +1479,12 @@ function M.solutions(program, s, opts)
     if s2 == nil then finished = true end
     return s2
   end
+end
+
+function M.solutions(program, s, opts)
+  local ok, iterator = protect(new_iterator, program, s, opts)
+  if not ok then rethrow(iterator) end
+  return iterator
 end
 
 -- The env that holds/has_fval resolve names in (SPEC §15 rule 24).

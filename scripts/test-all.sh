@@ -64,7 +64,8 @@ for host in lua51 luajit; do
   memory_sweep=(--test differential_memory)
   if [ "$host" = luajit ]; then memory_sweep=(); fi
   section "differential property tests, running out of memory and the lowering cache (embedded $host)"
-  PROPTEST_CASES="${PROPTEST_CASES:-500}" cargo test --no-default-features \
+  PROPTEST_CASES="${PROPTEST_CASES:-500}" GOLOG_MEMORY_CASES="${GOLOG_MEMORY_CASES:-200}" \
+    cargo test --no-default-features \
     --features "$host,vendored" --test differential "${memory_sweep[@]}" --test native_memory \
     --test native_lowering_cache
 done

@@ -406,9 +406,15 @@ fn solutions_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
                     machine.next_execution(&*host)
                 };
                 match result {
-                    Ok(Some(node)) => {
-                        Ok(vec![Value::Table(host.situation_table(lua, &world, node)?)])
-                    }
+                    Ok(Some(node)) => match host.situation_table(lua, &world, node) {
+                        Ok(s2) => Ok(vec![Value::Table(s2)]),
+                        // Memory ran out making the situation: an error, after which the
+                        // iterator gives nil (SPEC §15 rule 28).
+                        Err(error) => {
+                            *slot = None;
+                            Err(error)
+                        }
+                    },
                     Ok(None) => {
                         *slot = None;
                         Ok(vec![Value::Nil])

@@ -2,7 +2,8 @@
 //! run on both backends with Lua's memory running out at random points of the call.
 //!
 //! For each case, a fresh state gives each backend's outcome without a limit, `Do` of the
-//! case's first program and then of its second, and how much Lua memory each allocated. In
+//! case's first program and then of its second, and the first step of an iterator over the
+//! first (`golog.solutions`), and how much Lua memory each allocated. In
 //! another fresh state, each backend makes each call again and again under a memory limit
 //! some bytes above what the state uses then: first bisecting to the smallest margin the call
 //! succeeds within (64 bytes apart), then at [`DRAWN_MARGINS`] margins drawn evenly below it.
@@ -12,7 +13,8 @@
 //! README.md, Decisions), and leave every input as it was (the arguments, the declarations
 //! and the tables they name). After the sweep, without a limit, each call must give its
 //! unlimited outcome again: running out of memory left nothing behind (a half-kept
-//! lowering, a state marked as inside an axiom).
+//! lowering, a state marked as inside an axiom). An iterator whose step ran out of memory
+//! must give nil when called again (SPEC §15 rule 28).
 //!
 //! The number of cases is `GOLOG_MEMORY_CASES` (default 300). Not run under the embedded
 //! LuaJIT, which crashes under mlua's memory limit on its own (docs/luajit-memory-limit.md).
@@ -32,8 +34,14 @@ use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
 const CALLS_SOURCE: &str = include_str!("differential/memory_calls.lua");
 const BACKENDS: [&str; 2] = ["reference", "native"];
-/// The two calls of a case, in memory_calls.lua's `calls`.
-const CALL_NAMES: [&str; 2] = ["Do(CASE_PROGRAM)", "Do(CASE_PROGRAM2)"];
+/// The calls of a case, in memory_calls.lua's `calls`.
+const CALL_NAMES: [&str; 3] = [
+    "Do(CASE_PROGRAM)",
+    "Do(CASE_PROGRAM2)",
+    "golog.solutions(CASE_PROGRAM)'s first step",
+];
+/// The call in [`CALL_NAMES`] that steps an iterator.
+const ITERATOR_STEP: usize = 2;
 /// How far above what the state uses a call may fail with Lua's own `not enough memory`, per
 /// backend: native's `Do` is a C function, whose call needs little (mlua's callback reserves
 /// a userdata for its errors); the reference's is a Lua function taking `...`, and calling it
@@ -62,7 +70,7 @@ enum Outcome {
 struct CaseState {
     both: BothBackends,
     helpers: Table,
-    calls: [Function; 2],
+    calls: [Function; 3],
 }
 
 impl CaseState {
@@ -74,7 +82,7 @@ impl CaseState {
             .set_name("@tests/differential/memory_calls.lua")
             .call((&both.reference, &both.native, &both.canon))?;
         let list: Table = helpers.get("calls")?;
-        let calls = [list.get(1)?, list.get(2)?];
+        let calls = [list.get(1)?, list.get(2)?, list.get(3)?];
         Ok(CaseState {
             both,
             helpers,
@@ -194,6 +202,18 @@ impl CaseState {
             Outcome::Error(m) if says_out_of_memory(m, b, margin) => Limited::OutOfMemory,
             _ => return Err(format!("{place}: {got:?}, without a limit {want:?}")),
         };
+        if call == ITERATOR_STEP && ended == Limited::OutOfMemory {
+            let again: String = self
+                .helpers
+                .get::<Function>("after_error")
+                .and_then(|f| f.call(()))
+                .map_err(harness)?;
+            if again != "nil" && again != "no iterator" {
+                return Err(format!(
+                    "{place}: after its step ran out of memory, the iterator gave {again}"
+                ));
+            }
+        }
         let after = self.inputs().map_err(harness)?;
         if after != before {
             return Err(format!(

@@ -11,13 +11,33 @@ function H.use(name)
   local b = backends[name]
   Do, holds, has_fval = b.Do, b.holds, b.has_fval
   Set, Retract, Member = b.Set, b.Retract, b.Member
+  Solutions = b.solutions
+  LAST_ITERATOR = false
 end
 
--- The calls, first program and second: nothing is allocated before `Do` itself runs.
+-- The calls, first program and second, then an iterator over the first and its first step:
+-- nothing is allocated before golog's own functions run (LAST_ITERATOR and Solutions are
+-- globals already, so setting them makes no new key).
 H.calls = {
   function() return pcall(Do, CASE_PROGRAM, CASE_S, CASE_OPTS) end,
   function() return pcall(Do, CASE_PROGRAM2, CASE_S, CASE_OPTS) end,
+  function()
+    local ok, iterator = pcall(Solutions, CASE_PROGRAM, CASE_S, CASE_OPTS)
+    if not ok then return false, iterator end
+    LAST_ITERATOR = iterator
+    return pcall(iterator)
+  end,
 }
+
+-- After the iterator's step failed: what calling it again gives ("nil" is what SPEC §15 rule
+-- 28 asks), or "no iterator" when making it failed.
+function H.after_error()
+  local iterator = LAST_ITERATOR
+  if not iterator then return "no iterator" end
+  local ok, s2 = pcall(iterator)
+  if not ok then return "an error: " .. tostring(s2) end
+  return canon(s2)
+end
 
 -- The canonical text of a call's results.
 function H.result(s, flag) return canon(s) .. " " .. canon(flag) end
