@@ -43,11 +43,11 @@ const CALL_NAMES: [&str; 3] = [
 /// The call in [`CALL_NAMES`] that steps an iterator.
 const ITERATOR_STEP: usize = 2;
 /// How far above what the state uses a call may fail with Lua's own `not enough memory`, per
-/// backend: native's `Do` is a C function, whose call needs little (mlua's callback reserves
-/// a userdata for its errors); the reference's is a Lua function taking `...`, and calling it
-/// may first grow Lua's stack, which the full collection before each call shrank (up to 1 087
-/// bytes seen), before its `pcall` catches anything.
-const EDGE: [usize; 2] = [2048, 1024];
+/// backend. Both backends' functions are Lua functions (native's are api.lua's wrappers of
+/// its C functions), and calling one may first grow Lua's stack, which the full collection
+/// before each call shrank, before any `pcall` of golog catches anything: up to 1 087 bytes
+/// seen on Lua 5.4, 1 528 on Lua 5.1 (without an emergency collection).
+const EDGE: [usize; 2] = [2048, 2048];
 const DEFAULT_CASES: u32 = 300;
 
 fn case_count() -> u32 {
@@ -142,7 +142,10 @@ fn bump(counter: &Cell<u64>) {
 }
 
 /// Whether `message` says memory ran out, as a call of the backend numbered `backend` that
-/// ran out `margin` bytes above what the state used may say it. The reference may also say
+/// ran out `margin` bytes above what the state used may say it. Lua's own `not enough memory`
+/// counts within [`EDGE`], and anywhere on Lua 5.1, which has no emergency collection: there
+/// raising the message at the caller's position (`error(message, 2)` makes a new string) can
+/// itself run out while the failed call's garbage is still uncollected. The reference may also say
 /// `golog: host stack exhausted` (SPEC §15 rule 29; inside an axiom, after the axiom's
 /// prefix): a C function of Lua's library that finds
 /// no room to grow the stack raises "stack overflow" (`table.sort` on Lua 5.1, whose
@@ -151,7 +154,7 @@ fn says_out_of_memory(message: &str, backend: usize, margin: usize) -> bool {
     (message.starts_with("golog: ")
         && message.ends_with("not enough memory")
         && !message.contains("internal error"))
-        || (margin < EDGE[backend] && message == "not enough memory")
+        || (message == "not enough memory" && (margin < EDGE[backend] || cfg!(feature = "lua51")))
         || (BACKENDS[backend] == "reference"
             && message.starts_with("golog: ")
             && message.ends_with("golog: host stack exhausted"))
