@@ -19,7 +19,7 @@ use crate::eval::{Limits, Machine};
 use crate::formula::{check, Ctx};
 use crate::lower::{atom_query_in, describe, helper_env, read_opts, with_stack, Lowerer};
 use crate::lowering_cache::{DomainLowering, Found, Lowered};
-use crate::lua_host::{host_error as host, Active, BaseStrings, LuaHost, Running, Shared};
+use crate::lua_host::{host_error as host, Active, LuaHost, Running, Shared};
 use crate::read_log::{unrecorded, Recording};
 use crate::situation::{NodeId, ROOT};
 use crate::term::{AtomArgs, Interner, Term};
@@ -228,17 +228,14 @@ fn lower_afresh(
     let (program_arena, mut domain) = lowerer.into_parts();
     domain.axiom_params = visible_params(lua, &axioms)?;
     let reads = recording.finish();
-    let lowered = Lowered {
-        program: Rc::new(program_arena),
-        domain: Rc::new(domain),
-        strings: BaseStrings::new(interner.len()),
-        spare: Spare::default(),
+    let lowered = Lowered::new(
+        Rc::new(program_arena),
+        Rc::new(domain),
         interner,
         axioms,
-        root,
-        frame_size,
+        (root, frame_size),
         value_initially,
-    };
+    );
     if let Some(mut domain_reads) = reads {
         let body_reads = domain_reads.split_off(program_to);
         let program_reads = domain_reads.split_off(program_from);
@@ -275,17 +272,14 @@ fn lower_on_domain(
     let (root, frame_size) = lowerer.lower_program(program)?;
     let (program_arena, _) = lowerer.into_parts();
     let reads = recording.finish();
-    let lowered = Lowered {
-        program: Rc::new(program_arena),
-        domain: kept.domain.clone(),
-        strings: BaseStrings::new(interner.len()),
-        spare: Spare::default(),
+    let lowered = Lowered::new(
+        Rc::new(program_arena),
+        kept.domain.clone(),
         interner,
-        axioms: kept.axioms.clone(),
-        root,
-        frame_size,
-        value_initially: kept.value_initially.clone(),
-    };
+        kept.axioms.clone(),
+        (root, frame_size),
+        kept.value_initially.clone(),
+    );
     if let Some(reads) = reads {
         shared
             .lowerings

@@ -61,6 +61,31 @@ pub struct Lowered {
     pub spare: Spare,
 }
 
+impl Lowered {
+    /// A new lowering's parts, with room for the Lua strings of its interner's names and no
+    /// spare world yet.
+    pub fn new(
+        program: Rc<Program>,
+        domain: Rc<Domain>,
+        interner: Interner,
+        axioms: Table,
+        (root, frame_size): (StmtId, usize),
+        value_initially: Vec<(u32, Table)>,
+    ) -> Lowered {
+        Lowered {
+            program,
+            domain,
+            strings: BaseStrings::new(interner.len()),
+            spare: Spare::default(),
+            interner,
+            axioms,
+            root,
+            frame_size,
+            value_initially,
+        }
+    }
+}
+
 /// The reads of one part of a lowering, as kept: the flat list (see `encode`) and how it is
 /// replayed.
 #[derive(Clone)]
