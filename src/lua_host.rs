@@ -747,5 +747,8 @@ mod tests {
     #[test]
     fn a_stack_that_cannot_grow_is_memory_running_out() {
         assert_eq!(host_error(mlua::Error::StackError), Error::OutOfMemory);
+        // mlua's traceback handler that could not allocate (LUA_ERRERR).
+        let handler = mlua::Error::RuntimeError("error in error handling".into());
+        assert_eq!(host_error(handler), Error::OutOfMemory);
     }
 }
