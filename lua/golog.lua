@@ -1459,7 +1459,14 @@ M.Do = public(do_search, true)
 local function new_iterator(program, s, opts)
   local machine = prepare(program, s, opts, "solutions")
   local started, finished = false, false
+  -- pending: a call of the iterator has not come back; running: its step has started. Lua
+  -- can raise before the step starts (no memory to call `protect`); the next call then ends
+  -- the iterator (SPEC §15 rule 28: after an error it gives nil), unless the step is running
+  -- and this call comes from inside its own search, which `refuse_inside_axiom` refuses.
+  -- Only the outermost call clears the flags.
+  local pending, running = false, false
   local function next_execution()
+    running = true
     refuse_inside_axiom()
     if started and not machine:backtrack() then return nil end
     started = true
@@ -1468,7 +1475,14 @@ local function new_iterator(program, s, opts)
   end
   return function()
     if finished then return nil end
+    local outermost = not pending
+    if not outermost and not running then
+      finished = true
+      return nil
+    end
+    pending = true
     local ok_step, s2 = protect(next_execution)
+    if outermost then pending, running = false, false end
     if not ok_step then
       if getmetatable(s2) == GologError and s2.msg == "golog: Do called from inside an axiom" then
         rethrow(s2) -- the iterator stays usable outside the axiom

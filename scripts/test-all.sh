@@ -11,7 +11,8 @@
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit, and
 #     on native under luajit -joff.
 #  4. examples/control_loop.lua on each stock host, on both backends, against its expected
-#     output; `luarocks make` into a scratch tree, and the installed module loaded from it.
+#     output; the scripts of tests/stock/ (which need the debug library) likewise; `luarocks
+#     make` into a scratch tree, and the installed module loaded from it.
 #  5. The benchmarks' smoke run: every workload at a small size, results checked, no timing;
 #     and benches/goals.sh, which reads a cross.sh table against the goals, on made-up tables.
 #  6. A short run of the lowering fuzz target (scripts/fuzz-smoke.sh), when cargo-fuzz is there.
@@ -105,6 +106,23 @@ for interp in lua5.1 lua5.4 luajit; do
       exit 1
     fi
     echo "examples/control_loop.lua: $interp, $impl: as expected"
+  done
+done
+
+# Scripts that need what only a stock interpreter has (the debug library), on each stock
+# host, with the module and with the reference; each exits non-zero when a check fails.
+section "tests/stock/*.lua on stock interpreters"
+for interp in lua5.1 lua5.4 luajit; do
+  if ! command -v "$interp" >/dev/null 2>&1; then skip "$interp for tests/stock/*.lua"; continue; fi
+  case "$interp" in lua5.1) dir=lua51 ;; lua5.4) dir=lua54 ;; luajit) dir=luajit ;; esac
+  for impl in native reference; do
+    if [ "$impl" = native ]; then setup="package.cpath = 'target/modules/$dir/?.so;' .. package.cpath"
+    else setup="package.path = 'lua/?.lua;' .. package.path"; fi
+    for script in tests/stock/*.lua; do
+      checks=$("$interp" -e "$setup" "$script" | grep -c "^ok ($impl)") ||
+        { echo "test-all: $script failed on $interp ($impl)" >&2; exit 1; }
+      echo "$script: $interp, $impl: $checks checks passed"
+    done
   done
 done
 

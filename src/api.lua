@@ -31,8 +31,17 @@ end
 M.solutions = function(...)
   local ok, step = raw.solutions(...)
   if not ok then error(step or OUT_OF_MEMORY, 2) end
+  -- pending: a call of step has not come back. Lua itself can raise at that call, before
+  -- step runs (no memory to grow the stack); the next call then tells step so (`lost`), and
+  -- step ends the iterator unless that call is still running, inside its own search, where
+  -- step refuses the call (SPEC §15 rule 28: after an error the iterator gives nil). Only
+  -- the outermost call clears the flag.
+  local pending = false
   return function()
-    local ok2, s2 = step()
+    local lost = pending
+    pending = true
+    local ok2, s2 = step(lost)
+    if not lost then pending = false end
     if not ok2 then error(s2 or OUT_OF_MEMORY, 2) end
     return s2
   end
