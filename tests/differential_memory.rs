@@ -23,6 +23,7 @@
 mod backends;
 #[path = "differential/domain_gen.rs"]
 mod domain_gen;
+mod native_common;
 
 use std::cell::Cell;
 
@@ -187,12 +188,10 @@ impl CaseState {
         let harness = |e: mlua::Error| format!("{place}: the harness failed: {e}");
         self.use_backend(BACKENDS[b]).map_err(harness)?;
         let before = self.inputs().map_err(harness)?;
-        lua.gc_collect().map_err(harness)?;
-        lua.gc_collect().map_err(harness)?;
-        lua.set_memory_limit(lua.used_memory() + margin)
-            .map_err(harness)?;
-        let result = self.calls[call].call::<(bool, Value, Value)>(());
-        lua.set_memory_limit(0).map_err(harness)?;
+        let result = native_common::under_limit(lua, margin, || {
+            self.calls[call].call::<(bool, Value, Value)>(())
+        })
+        .map_err(harness)?;
         let result = match result {
             Ok(result) => result,
             // mlua's call or `pcall` itself had no room: nothing of golog ran.

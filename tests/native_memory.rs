@@ -46,11 +46,7 @@ fn fails_within_on(lua: Lua, what: &str, program: &str, margin: usize) -> Result
     let attempt: Function = lua
         .load("return function() return pcall(Do, program, {}) end")
         .eval()?;
-    lua.gc_collect()?;
-    lua.gc_collect()?;
-    lua.set_memory_limit(lua.used_memory() + margin)?;
-    let result = attempt.call::<(bool, Value)>(());
-    lua.set_memory_limit(0)?;
+    let result = native_common::under_limit(&lua, margin, || attempt.call::<(bool, Value)>(()))?;
     let (ok, error) = result?;
     assert!(!ok, "{program}: Do succeeded within {margin} more bytes");
     let message = match error {
@@ -163,12 +159,10 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
         let program: Table = lua.load(PROGRAM).eval()?;
         // The call's arguments are made before the limit: only `Do` runs under it.
         let s = lua.create_table()?;
-        lua.gc_collect()?;
-        lua.gc_collect()?;
         let margin = 64 * n;
-        lua.set_memory_limit(lua.used_memory() + margin)?;
-        let result = attempt.call::<(bool, Value)>((program.clone(), s));
-        lua.set_memory_limit(0)?;
+        let result = native_common::under_limit(&lua, margin, || {
+            attempt.call::<(bool, Value)>((program.clone(), s))
+        })?;
         let (ok, error) = match result {
             Ok(outcome) => outcome,
             // Within the smallest limits the call cannot start (mlua's call, or `pcall`
@@ -243,11 +237,9 @@ fn the_reference_stays_usable_wherever_memory_runs_out() -> Result<()> {
     for n in 0..400 {
         let program: Table = lua.load("return {{'proc_control'}}").eval()?;
         let s = lua.create_table()?;
-        lua.gc_collect()?;
-        lua.gc_collect()?;
-        lua.set_memory_limit(lua.used_memory() + 64 * n)?;
-        let result = attempt.call::<(bool, Value)>((program, s));
-        lua.set_memory_limit(0)?;
+        let result = native_common::under_limit(&lua, 64 * n, || {
+            attempt.call::<(bool, Value)>((program, s))
+        })?;
         if !matches!(result, Ok((true, _))) {
             failed += 1;
         }

@@ -113,3 +113,20 @@ pub fn run_do(lua: &Lua, program: &str) -> Result<(String, bool)> {
 pub fn global_table(lua: &Lua, name: &str) -> Result<Table> {
     lua.globals().get(name)
 }
+
+/// Runs `call` with Lua's memory limited to `margin` bytes above what the state uses after
+/// two full collections (the second frees what the first's finalizers released), then lifts
+/// the limit whatever `call` gave. The outer result is the harness's (collecting, setting
+/// the limit), the inner one the call's.
+pub fn under_limit<R>(
+    lua: &Lua,
+    margin: usize,
+    call: impl FnOnce() -> Result<R>,
+) -> Result<Result<R>> {
+    lua.gc_collect()?;
+    lua.gc_collect()?;
+    lua.set_memory_limit(lua.used_memory() + margin)?;
+    let result = call();
+    lua.set_memory_limit(0)?;
+    Ok(result)
+}
