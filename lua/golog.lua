@@ -159,13 +159,6 @@ end
 -- A value is held as a fresh list of fresh tuple tables without duplicates (arity >= 1), or
 -- as true/false (arity 0). normalize checks a value as given by the domain and builds that.
 
-local function tuples_equal(a, b, k)
-  for i = 1, k do
-    if a[i] ~= b[i] then return false end
-  end
-  return true
-end
-
 local function normalize(value, arity, where)
   if arity == 0 then
     if value == nil or value == false then return false end
@@ -176,7 +169,11 @@ local function normalize(value, arity, where)
   if type(value) ~= "table" then
     raise(string_format("%s: value must be a list of tuples, got %s", where, describe(value)))
   end
-  local result, n_result = {}, 0
+  -- seen: the tuples kept so far, as a tree of tables keyed by their terms in order (a
+  -- term is a string, a boolean or a number other than NaN, so it can be a key, and two terms
+  -- are the same key exactly when they are raw-equal); a linear scan of `result` made
+  -- normalizing n tuples take n^2 / 2 comparisons.
+  local result, n_result, seen = {}, 0, {}
   local n = rawlen(value)
   for i = 1, n do
     local tuple = rawget(value, i)
@@ -195,11 +192,17 @@ local function normalize(value, arity, where)
       end
       copy[j] = term
     end
-    local duplicate = false
-    for r = 1, n_result do
-      if tuples_equal(result[r], copy, arity) then duplicate = true break end
+    local node = seen
+    for j = 1, arity - 1 do
+      local child = node[copy[j]]
+      if child == nil then
+        child = {}
+        node[copy[j]] = child
+      end
+      node = child
     end
-    if not duplicate then
+    if not node[copy[arity]] then
+      node[copy[arity]] = true
       n_result = n_result + 1
       result[n_result] = copy
     end
@@ -549,7 +552,9 @@ local function fluent_value(decl, node, env)
     end
     local args = {}
     for j = 1, #action.args do args[j] = action.args[j] end
-    before[i] = { action.name, args }
+    -- A raw write: the effect axiom just handed `before` may have set a metatable on it
+    -- (rule 22).
+    rawset(before, i, { action.name, args })
   end
   return value
 end
