@@ -238,13 +238,16 @@ local axiom_env = nil -- the env of the Do/solutions whose axiom runs, or nil
 -- goes into a local, not a table), except the call of pcall itself, which may need Lua's
 -- stack to grow: memory running out there raises before pcall protects anything, with the
 -- depth raised, and `protect` below puts it back.
+-- axiom_origin: the axiom running innermost, for `protect`'s message when it yields.
+local axiom_origin = nil
 local function call_axiom(origin, env, fn, ...)
-  local saved_env = axiom_env
+  local saved_env, saved_origin = axiom_env, axiom_origin
   axiom_depth = axiom_depth + 1
   if env ~= nil then axiom_env = env end
+  axiom_origin = origin
   local ok, result = pcall(fn, ...)
   axiom_depth = axiom_depth - 1
-  axiom_env = saved_env
+  axiom_env, axiom_origin = saved_env, saved_origin
   if not ok then
     local text = getmetatable(result) == GologError and result.msg or safe_tostring(result)
     raise(origin .. ": " .. text)
@@ -1427,10 +1430,30 @@ end
 -- pcall(f, ...), which on an error also puts the axiom depth and env back as they were when
 -- it was called (an error raised as call_axiom calls pcall, such as memory running out, left
 -- them as for the axiom; without this, every later Do of the state would be refused).
+--
+-- Called inside a coroutine on Lua 5.4 or LuaJIT, where pcall lets a yield through, an axiom
+-- that yields would suspend the caller's coroutine in the middle of the search, with the
+-- state marked as inside an axiom. The outermost call then runs `f` as a coroutine of its
+-- own, and an axiom's yield ends it with the error native's C boundary gives (COMPATIBILITY.md
+-- item 25). Lua 5.1's pcall refuses the yield itself.
+local coroutines = coroutine or {}
+local isyieldable, co_create, co_resume, co_status =
+  coroutines.isyieldable, coroutines.create, coroutines.resume, coroutines.status
 local function protect(f, ...)
-  local depth, env = axiom_depth, axiom_env
-  local ok, a, b = pcall(f, ...)
-  if not ok then axiom_depth, axiom_env = depth, env end
+  local depth, env, origin = axiom_depth, axiom_env, axiom_origin
+  local ok, a, b
+  if depth == 0 and isyieldable and isyieldable() then
+    local co = co_create(f)
+    ok, a, b = co_resume(co, ...)
+    if ok and co_status(co) ~= "dead" then
+      local text = string_format("golog: %s: attempt to yield across a C-call boundary",
+        axiom_origin or "an axiom")
+      ok, a = false, setmetatable({ msg = text }, GologError)
+    end
+  else
+    ok, a, b = pcall(f, ...)
+  end
+  if not ok then axiom_depth, axiom_env, axiom_origin = depth, env, origin end
   return ok, a, b
 end
 

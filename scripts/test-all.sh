@@ -2,7 +2,8 @@
 # The whole test suite.
 #
 #  1. cargo test: unit and integration tests under the embedded Lua 5.4, among them the compat
-#     corpus on both backends, the differential property tests and the hostile-input suite.
+#     corpus on both backends, the differential property tests and the hostile-input suite;
+#     then the hostile-input suite again on the reference.
 #  2. The hostile-input suite's deep-nesting tests again on an unoptimized build, and the
 #     differential property tests and the out-of-memory tests again under embedded Lua 5.1 and
 #     LuaJIT builds (the memory-limit sweep of random cases under Lua 5.1 only: it is reported
@@ -42,6 +43,10 @@ skip() {
 
 section "cargo test (embedded Lua 5.4)"
 cargo test
+
+section "hostile-input suite on the reference (lua/golog.lua)"
+# The oracle must survive the same inputs: no internal error, no hang, inputs unmodified.
+GOLOG_HOSTILE_BACKEND=reference cargo test --test hostile
 
 section "hostile-input suite's deep-nesting and recursion tests on an unoptimized build (opt-level 0: the largest stack frames)"
 # Same target dir as above: the dependencies keep their own opt-level (Cargo.toml's

@@ -16,8 +16,9 @@
 //! `CARGO_PROFILE_TEST_OPT_LEVEL=0 cargo test --test hostile` runs the suite against an
 //! unoptimized (debug) native backend, whose frames are several times larger.
 //!
-//! `GOLOG_HOSTILE_BACKEND=reference` runs the same scripts against `lua/golog.lua` instead
-//! (to tell a native bug from a wrong expectation); the default is the native backend.
+//! `GOLOG_HOSTILE_BACKEND=reference` runs the same scripts against `lua/golog.lua` instead,
+//! which `scripts/test-all.sh` does after `cargo test`: the oracle must survive them too; the
+//! default is the native backend.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::io::Read;
