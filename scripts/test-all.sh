@@ -97,32 +97,29 @@ else
   skip "luajit -joff (Debian package luajit)"
 fi
 
-# The control-loop example (a robot's loop: plan, act, take in an event, plan again) on each
-# stock host, with the module and with the reference, against what it must print.
-section "examples/control_loop.lua on stock interpreters"
+# The `-e` chunk that makes `require "golog"` on stock interpreter $1 load backend $2: the
+# module built for that host (native) or lua/golog.lua (reference).
+golog_setup() {
+  local dir
+  case "$1" in lua5.1) dir=lua51 ;; lua5.4) dir=lua54 ;; luajit) dir=luajit ;; esac
+  if [ "$2" = native ]; then echo "package.cpath = 'target/modules/$dir/?.so;' .. package.cpath"
+  else echo "package.path = 'lua/?.lua;' .. package.path"; fi
+}
+
+# On each stock host, with the module and with the reference: the control-loop example (a
+# robot's loop: plan, act, take in an event, plan again) against what it must print, and the
+# scripts that need what only a stock interpreter has (tests/stock/, the debug library), each
+# of which exits non-zero when a check fails.
+section "examples/control_loop.lua and tests/stock/*.lua on stock interpreters"
 for interp in lua5.1 lua5.4 luajit; do
-  if ! command -v "$interp" >/dev/null 2>&1; then skip "$interp for examples/control_loop.lua"; continue; fi
-  case "$interp" in lua5.1) dir=lua51 ;; lua5.4) dir=lua54 ;; luajit) dir=luajit ;; esac
+  if ! command -v "$interp" >/dev/null 2>&1; then skip "$interp for examples/control_loop.lua and tests/stock"; continue; fi
   for impl in native reference; do
-    if [ "$impl" = native ]; then setup="package.cpath = 'target/modules/$dir/?.so;' .. package.cpath"
-    else setup="package.path = 'lua/?.lua;' .. package.path"; fi
+    setup=$(golog_setup "$interp" "$impl")
     if ! diff <("$interp" -e "$setup" examples/control_loop.lua 2>&1) examples/control_loop.expected; then
       echo "test-all: examples/control_loop.lua on $interp ($impl) printed the above, not examples/control_loop.expected" >&2
       exit 1
     fi
     echo "examples/control_loop.lua: $interp, $impl: as expected"
-  done
-done
-
-# Scripts that need what only a stock interpreter has (the debug library), on each stock
-# host, with the module and with the reference; each exits non-zero when a check fails.
-section "tests/stock/*.lua on stock interpreters"
-for interp in lua5.1 lua5.4 luajit; do
-  if ! command -v "$interp" >/dev/null 2>&1; then skip "$interp for tests/stock/*.lua"; continue; fi
-  case "$interp" in lua5.1) dir=lua51 ;; lua5.4) dir=lua54 ;; luajit) dir=luajit ;; esac
-  for impl in native reference; do
-    if [ "$impl" = native ]; then setup="package.cpath = 'target/modules/$dir/?.so;' .. package.cpath"
-    else setup="package.path = 'lua/?.lua;' .. package.path"; fi
     for script in tests/stock/*.lua; do
       checks=$("$interp" -e "$setup" "$script" | grep -c "^ok ($impl)") ||
         { echo "test-all: $script failed on $interp ($impl)" >&2; exit 1; }
