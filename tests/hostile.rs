@@ -1,5 +1,10 @@
 //! The hostile-input suite (issue 4, item 4): malformed, cyclic, enormous and booby-trapped
-//! inputs thrown at the native backend under the embedded Lua 5.4 (default features).
+//! inputs thrown at the native backend under the embedded Lua 5.4 (default features), and
+//! under Lua 5.1 and LuaJIT builds in `scripts/test-all.sh`. The scripts are written for
+//! every host: the prelude supplies what Lua 5.1 lacks (`table.unpack`, `rawlen`, `load` of
+//! a string), `H.holes` makes lists with holes that every host gives the same length, and
+//! the few host-bound parts (Lua 5.4's integers, its garbage-collector modes) check what the
+//! host has.
 //!
 //! In: one Lua script per test, run after `golog::register` and `tests/hostile/prelude.lua`
 //! (the helpers `H.*` and the paper's elevator in the globals). Out: pass or fail. Every
@@ -434,8 +439,8 @@ local cases = {
   {"argument a function", {{"open"}, {"up", {print}}}, {"s[2][2][1]"}},
   {"three elements", {{"up", {"5"}, {}}}, {"s[1]"}},
   {"201 arguments", {{"up", H.list(201, "5")}}, {"s[1][2]", "200"}},
-  {"a nil hole", {{"open"}, nil, {"close"}}, {"s[2]"}},
-  {"a nil hole in the arguments", {{"up", {"5", nil, "6"}}}, {"s[1][2][2]"}},
+  {"a nil hole", H.holes{{"open"}, H.NIL, {"close"}}, {"s[2]"}},
+  {"a nil hole in the arguments", {{"up", H.holes{"5", H.NIL, "6"}}}, {"s[1][2][2]"}},
 }
 for _, case in ipairs(cases) do
   local label, s, needles = case[1], case[2], case[3]
@@ -451,23 +456,23 @@ hostile!(
     /// A `nil` among the elements of any list is an error naming its index (SPEC §15 rule 2).
     nil_holes,
     r###"
-H.fails("program", {"program[2]"}, Do, {{"open"}, nil, {"close"}}, {})
-H.fails("choice", {"program[1][3]"}, Do, {{"#", {"open"}, nil, {"close"}}}, {})
-H.fails("action arguments", {"program[1][2][1]"}, Do, {{"open", {nil, "x"}}}, {})
-H.fails("test formulas", {"program[1][2][2]"}, Do, {{"?", {true, nil, true}}}, {})
-H.fails("and", {"program[1][2][3]"}, Do, {{"?", {"and", true, nil, true}}}, {})
-H.fails("or", {"program[1][2][3]"}, Do, {{"?", {"or", false, nil, true}}}, {})
+H.fails("program", {"program[2]"}, Do, H.holes{{"open"}, H.NIL, {"close"}}, {})
+H.fails("choice", {"program[1][3]"}, Do, {H.holes{"#", {"open"}, H.NIL, {"close"}}}, {})
+H.fails("action arguments", {"program[1][2][1]"}, Do, {{"open", H.holes{H.NIL, "x"}}}, {})
+H.fails("test formulas", {"program[1][2][2]"}, Do, {{"?", H.holes{true, H.NIL, true}}}, {})
+H.fails("and", {"program[1][2][3]"}, Do, {{"?", H.holes{"and", true, H.NIL, true}}}, {})
+H.fails("or", {"program[1][2][3]"}, Do, {{"?", H.holes{"or", false, H.NIL, true}}}, {})
 H.fails("some variables", {"program[1][2][2][1]"}, Do,
-  {{"?", {"some", {nil, "x"}, {"on", {"x"}}}}}, {})
-H.fails("pi variables", {"program[1][2][2]"}, Do, {{"pi", {"x", nil, "y"}, {{"?", {"on", {"x"}}}}}}, {})
-H.fails("holds and", {"formula[3]"}, holds, {"and", true, nil, true})
-H.fails("holds list", {"formula[2]"}, holds, {true, nil, true})
-H.fails("Set", {"Set[2]"}, Set, {"a", nil, "c"})
-H.fails("Retract", {"Retract[2]"}, Retract, "a", {"a", nil, "c"})
-H.fails("Member", {"Member[2]"}, Member, "z", {"a", nil, "c"})
-local E = H.domain(function(E) E.proc_serve[1] = {"N", nil, "M"} end)
+  {{"?", {"some", H.holes{H.NIL, "x"}, {"on", {"x"}}}}}, {})
+H.fails("pi variables", {"program[1][2][2]"}, Do, {{"pi", H.holes{"x", H.NIL, "y"}, {{"?", {"on", {"x"}}}}}}, {})
+H.fails("holds and", {"formula[3]"}, holds, H.holes{"and", true, H.NIL, true})
+H.fails("holds list", {"formula[2]"}, holds, H.holes{true, H.NIL, true})
+H.fails("Set", {"Set[2]"}, Set, H.holes{"a", H.NIL, "c"})
+H.fails("Retract", {"Retract[2]"}, Retract, "a", H.holes{"a", H.NIL, "c"})
+H.fails("Member", {"Member[2]"}, Member, "z", H.holes{"a", H.NIL, "c"})
+local E = H.domain(function(E) E.proc_serve[1] = H.holes{"N", H.NIL, "M"} end)
 H.fails("parameters", {"D_proc.proc_serve[1][2]"}, Do, {{"proc_control"}}, {}, {env = E})
-E = H.domain(function(E) E.proc_park[2] = {{"open"}, nil, {"close"}} end)
+E = H.domain(function(E) E.proc_park[2] = H.holes{{"open"}, H.NIL, {"close"}} end)
 H.fails("procedure body", {"D_proc.proc_park[2][2]"}, Do, {{"proc_control"}}, {}, {env = E})
 "###
 );
@@ -1085,7 +1090,7 @@ local garbage = {
   {"a tuple that is a string", {"3"}}, {"a tuple of two", {{"3", "5"}}}, {"an empty tuple", {{}}},
   {"a table term", {{{}}}}, {"a NaN term", {{0/0}}}, {"a function term", {{print}}},
   {"a hole", {{"3"}, nil, {"5"}}}, {"a cycle", cyclic()}, {"a cyclic tuple", cyclic_tuple()},
-  {"a 10^5-wide tuple", {H.list(100000, "3")}}, {"a coroutine", coroutine.create(print)},
+  {"a 10^5-wide tuple", {H.list(100000, "3")}}, {"a coroutine", coroutine.create(function() end)},
 }
 for _, case in ipairs(garbage) do
   local label, v = case[1], case[2]
@@ -1367,10 +1372,24 @@ local mt = {__gc = function()
   local ok, it = pcall(golog.solutions, {{"open"}}, {})
   if ok then note(pcall(it)) end
 end}
-collectgarbage("generational")
-collectgarbage("incremental", 100, 100)
+-- Lua 5.4's generational mode, then back to incremental, collecting often; Lua 5.1 and
+-- LuaJIT have neither mode, and only their userdata run __gc (newproxy makes one).
+if pcall(collectgarbage, "generational") then
+  collectgarbage("incremental", 100, 100)
+else
+  collectgarbage("setpause", 100)
+  collectgarbage("setstepmul", 100)
+end
+local function finalizable()
+  if newproxy then
+    local u = newproxy(true)
+    getmetatable(u).__gc = mt.__gc
+    return u
+  end
+  return setmetatable({}, mt)
+end
 for round = 1, 20 do
-  for _ = 1, 200 do setmetatable({}, mt) end
+  for _ = 1, 200 do finalizable() end
   local ok, s = pcall(Do, {{"proc_control"}}, {})
   assert(ok, "Do while finalizers run: " .. tostring(s))
   H.eq("Do while finalizers run", H.trace(s), H.ELEVATOR_TRACE)
@@ -1584,7 +1603,7 @@ wide[#wide + 1] = {"fly"}
 local function rss_kb()
   local f = io and io.open("/proc/self/status")
   if not f then return nil end
-  local text = f:read("a")
+  local text = f:read("*a")
   f:close()
   return tonumber(text:match("VmRSS:%s*(%d+)"))
 end
@@ -1618,9 +1637,11 @@ end
 // }====================================================================
 
 hostile!(
-    /// The Rust heap (which the embedded Lua shares) stays bounded over 2000 calls of each
-    /// kind: a leak of native state per call (an `Rc` cycle, a forgotten reference) shows
-    /// here even when `collectgarbage("count")` cannot see it. Each kind is measured alone.
+    /// The Rust heap (which the embedded Lua 5.4 and 5.1 share; LuaJIT keeps its own) stops
+    /// growing: of two windows of 2000 calls of each kind after a warm-up, the second grows
+    /// by at most 64 KiB. A leak of native state per call (an `Rc` cycle, a forgotten
+    /// reference) shows here even when `collectgarbage("count")` cannot see it. Each kind is
+    /// measured alone.
     rust_heap_bounded,
     r###"
 local E = H.domain(function(E) E.open.Poss = function() error("boom") end end)
@@ -1641,17 +1662,23 @@ local kinds = {
 local report, bad = {}, false
 for _, kind in ipairs(kinds) do
   local label, f = kind[1], kind[2]
+  -- Two windows of 2000 calls after a warm-up: a leak grows in both, while what the first
+  -- may gain once and keep (a list of mlua's references sized by how many calls' values
+  -- were alive at once before a collection: 700 KiB seen under LuaJIT) does not grow again.
   for _ = 1, 200 do f() end
-  collectgarbage("collect") collectgarbage("collect")
-  local before = rust_heap_bytes()
-  for _ = 1, 2000 do f() end
-  collectgarbage("collect") collectgarbage("collect")
-  local grown = rust_heap_bytes() - before
-  report[#report + 1] = string.format("%s: %+d bytes", label, grown)
-  if grown > 64 * 1024 then bad = true end
+  local grown = {}
+  for w = 1, 2 do
+    collectgarbage("collect") collectgarbage("collect")
+    local before = rust_heap_bytes()
+    for _ = 1, 2000 do f() end
+    collectgarbage("collect") collectgarbage("collect")
+    grown[w] = rust_heap_bytes() - before
+  end
+  report[#report + 1] = string.format("%s: %+d, then %+d bytes", label, grown[1], grown[2])
+  if grown[2] > 64 * 1024 then bad = true end
 end
 if io and io.stderr then io.stderr:write("rust heap: ", table.concat(report, "; "), "\n") end
-assert(not bad, "the heap grew over 2000 calls (limit 64 KiB each): " .. table.concat(report, "; "))
+assert(not bad, "the heap grew over the second 2000 calls (limit 64 KiB each): " .. table.concat(report, "; "))
 "###
 );
 
@@ -1770,7 +1797,7 @@ hostile!(
     limits_huge_values,
     r###"
 local P = {{"proc_control"}}
-for _, v in ipairs({2^53, math.maxinteger, 2^62, 2^63, 1e300}) do
+for _, v in ipairs({2^53, math.maxinteger or 2^53 + 2, 2^62, 2^63, 1e300}) do
   local ok, s = pcall(Do, P, {}, {max_steps = v, max_depth = v})
   if ok then
     H.eq("max_steps = " .. tostring(v) .. ": trace", H.trace(s), H.ELEVATOR_TRACE)
@@ -1876,14 +1903,16 @@ hostile!(
     terms_round_trip,
     r###"
 local long = string.rep("\255", 100000)
-local terms = {"\0", "\255\254", "a\0b", long, 3, 3.0, -0.0, math.huge, -math.huge, math.maxinteger,
-  math.mininteger, 2^53, 0.1, true, false, ""}
+-- Lua 5.1 and LuaJIT: every number is a float, and the largest integers are 2^53's.
+local mtype = math.type or function(x) return type(x) == "number" and "float" or nil end
+local terms = {"\0", "\255\254", "a\0b", long, 3, 3.0, -0.0, math.huge, -math.huge,
+  math.maxinteger or 2^53 - 1, math.mininteger or -2^53, 2^53, 0.1, true, false, ""}
 local s = H.ok("binary and numeric terms", Do, {{"open", terms}}, {})
 local got = s[1][2]
 H.eq("term count", rawlen(got), #terms)
 for i, t in ipairs(terms) do
   assert(rawequal(got[i], t), "term " .. i .. " came back as " .. tostring(got[i]))
-  assert(math.type(got[i]) == math.type(t), "term " .. i .. ": subtype " .. tostring(math.type(got[i])))
+  assert(mtype(got[i]) == mtype(t), "term " .. i .. ": subtype " .. tostring(mtype(got[i])))
 end
 -- As fluent values and has_fval results.
 local E = H.domain(function(E)
@@ -1892,7 +1921,7 @@ end)
 local tuples = H.ok("has_fval binary", has_fval, {"on", {nil}}, {}, {env = E})
 H.eq("has_fval tuples", rawlen(tuples), 3)
 H.eq("binary value", tuples[1][1], "\0\255")
-H.eq("3.0 subtype", math.type(tuples[2][1]), "float")
+H.eq("3.0 subtype", mtype(tuples[2][1]), "float")
 H.eq("binary holds", H.ok("holds binary", holds, {"on", {"\0\255"}}, {}, {env = E}), true)
 H.eq("3 == 3.0 matches", H.ok("holds 3", holds, {"on", {3}}, {}, {env = E}), true)
 H.eq("'3' is not 3", H.ok("holds '3'", holds, {"on", {"3"}}, {}, {env = E}), false)

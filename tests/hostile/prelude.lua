@@ -4,6 +4,39 @@
 
 local H = {}
 
+-- The Lua 5.4 functions the scripts use, on Lua 5.1 and LuaJIT (`#` on a table is raw there).
+table.unpack = table.unpack or unpack
+rawlen = rawlen or function(t) return #t end
+if not pcall(load, "return 1") or load("return 1") == nil then
+  local load_function = load
+  load = function(chunk, ...)
+    if type(chunk) == "string" then return loadstring(chunk, ...) end
+    return load_function(chunk, ...)
+  end
+end
+
+-- A list with holes that every host sees: H.holes{a, H.NIL, b} is {a, nil, b} with a raw
+-- length of 3 on every host. A constructor with a nil in it, or nil written into a list, can
+-- give LuaJIT a length of 1; its table.new(n, 0) makes a list part of exactly n slots, whose
+-- length is n while the last slot holds a value. Lua 5.1 and 5.4 size a constructor's list
+-- part exactly, so there the holes are written into it.
+local has_new, table_new = pcall(require, "table.new")
+if not has_new or type(table_new) ~= "function" then table_new = nil end
+H.NIL = setmetatable({}, {__tostring = function() return "H.NIL" end})
+function H.holes(t)
+  local n = rawlen(t)
+  local list = t
+  if table_new then
+    list = table_new(n, 0)
+    for i = 1, n do rawset(list, i, rawget(t, i)) end
+  end
+  for i = 1, n do
+    if rawequal(rawget(list, i), H.NIL) then rawset(list, i, nil) end
+  end
+  assert(rawlen(list) == n, "H.holes: this host gives the list a length of " .. rawlen(list))
+  return list
+end
+
 H.ELEVATOR_TRACE = "down(3) turnoff(3) open close up(5) turnoff(5) open close down(0) open"
 
 -- The paper's elevator (SPEC §14), installed into E (default: the global table) with tables of
