@@ -2,8 +2,10 @@
 # Run the compat corpus on one implementation under every stock interpreter found among
 # lua5.1, lua5.4 and luajit.
 #
-#   compat_tests/run-stock.sh reference|native [-v]
+#   compat_tests/run-stock.sh reference|native [-v] [--in-coroutine]
 #
+# Options after the implementation go to run.lua (--in-coroutine runs every check inside a
+# coroutine).
 # A missing interpreter is reported as SKIPPED (never as passed). With
 # GOLOG_REQUIRE_ALL_HOSTS=1 a missing interpreter is an error. Exits non-zero when any
 # host failed (or was required but missing).
@@ -11,7 +13,7 @@ set -u
 impl="${1:-}"
 case "$impl" in
   reference|native|preloaded) ;;
-  *) echo "usage: $0 reference|native [-v]" >&2; exit 2 ;;
+  *) echo "usage: $0 reference|native [-v] [--in-coroutine]" >&2; exit 2 ;;
 esac
 shift
 here=$(cd "$(dirname "$0")" && pwd)

@@ -1,6 +1,6 @@
 -- Command-line runner for the compat corpus.
 --
---   lua compat_tests/run.lua --impl reference|native|preloaded [-v] FILES...
+--   lua compat_tests/run.lua --impl reference|native|preloaded [-v] [--in-coroutine] FILES...
 --
 -- Works from any working directory: the repository root is derived from this file's path
 -- (arg[0]). Case FILES are taken as given (relative to the current directory).
@@ -13,7 +13,7 @@
 
 local function usage(msg)
   io.stderr:write("run.lua: ", msg, "\n",
-    "usage: lua compat_tests/run.lua --impl reference|native|preloaded [-v] FILES...\n")
+    "usage: lua compat_tests/run.lua --impl reference|native|preloaded [-v] [--in-coroutine] FILES...\n")
   os.exit(1)
 end
 
@@ -29,7 +29,7 @@ else
   root = dir .. "/.."
 end
 
-local impl, verbose, files = nil, false, {}
+local impl, verbose, in_coroutine, files = nil, false, false, {}
 local i = 1
 while arg and arg[i] do
   local a = arg[i]
@@ -40,6 +40,8 @@ while arg and arg[i] do
     impl = a:sub(8)
   elseif a == "-v" or a == "--verbose" then
     verbose = true
+  elseif a == "--in-coroutine" then
+    in_coroutine = true
   elseif a:sub(1, 1) == "-" and a ~= "-" then
     usage("unknown option " .. a)
   else
@@ -71,7 +73,22 @@ elseif impl == "native" then
 end
 
 local run = dofile(root .. "/compat_tests/driver.lua")
-local passed, failed = run(impl, files, { verbose = verbose })
+local passed, failed
+if in_coroutine then
+  -- Every check runs inside a coroutine, as in a robot whose behaviours are coroutines:
+  -- where a yield could pass through, the reference runs each call as a coroutine of its
+  -- own (COMPATIBILITY item 25), and the results must not change.
+  local co = coroutine.create(function() return run(impl, files, { verbose = verbose }) end)
+  local ok, p, f = coroutine.resume(co)
+  if not ok then error(p, 0) end
+  if coroutine.status(co) ~= "dead" then
+    print("compat: the driver's coroutine yielded (a yield escaped a golog call)")
+    os.exit(1)
+  end
+  passed, failed = p, f
+else
+  passed, failed = run(impl, files, { verbose = verbose })
+end
 print(string.format("compat: %d passed, %d failed", passed, failed))
 if failed > 0 then os.exit(1) end
 os.exit(0)

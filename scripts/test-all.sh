@@ -10,8 +10,8 @@
 #     of random cases under Lua 5.1 only: it is reported as skipped under LuaJIT,
 #     docs/luajit-memory-limit.md).
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
-#     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit, and
-#     on native under luajit -joff.
+#     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit (also
+#     with every check inside a coroutine), and on native under luajit -joff.
 #  4. examples/control_loop.lua on each stock host, on both backends, against its expected
 #     output; the scripts of tests/stock/ (which need the debug library) likewise; `luarocks
 #     make` into a scratch tree, and the installed module loaded from it.
@@ -89,6 +89,10 @@ done
 for impl in reference native; do
   section "compat corpus: $impl on stock interpreters"
   bash compat_tests/run-stock.sh "$impl"
+  # Again with every check inside a coroutine, where the reference runs each call as a
+  # coroutine of its own (COMPATIBILITY item 25).
+  section "compat corpus: $impl on stock interpreters, inside a coroutine"
+  bash compat_tests/run-stock.sh "$impl" --in-coroutine
 done
 
 # With LuaJIT's JIT off, native reads every value through the C API, as on Lua 5.1
