@@ -46,14 +46,21 @@ struct Row {
     native_detail: String,
 }
 
-/// Runs a generated domain file on both backends; returns every compared call.
-fn run_both(source: &str) -> mlua::Result<Vec<Row>> {
+/// Runs a generated domain file on both backends, each call inside a coroutine when
+/// `in_coroutine` says so; returns every compared call.
+fn run_both(source: &str, in_coroutine: bool) -> mlua::Result<Vec<Row>> {
     let both = backends::BothBackends::new(source)?;
     let rows: Table = both
         .lua
         .load(HARNESS_SOURCE)
         .set_name("@tests/differential/harness.lua")
-        .call((both.reference, both.native, N_SOLUTIONS, both.canon))?;
+        .call((
+            both.reference,
+            both.native,
+            N_SOLUTIONS,
+            both.canon,
+            in_coroutine,
+        ))?;
     let mut result = Vec::new();
     for row in rows.sequence_values::<Table>() {
         let row = row?;
@@ -76,6 +83,8 @@ struct Coverage {
     /// Second programs that ran to an outcome on both backends after a first `Do` that
     /// succeeded: on native, lowered on the kept domain lowering.
     second_on_domain: Cell<u64>,
+    /// Cases whose calls ran inside a coroutine (the reference's own-coroutine path).
+    in_coroutine: Cell<u64>,
     /// Cases generated so far, and the number of the first that failed (before shrinking).
     cases_run: Cell<u64>,
     first_failure: Cell<Option<u64>>,
@@ -98,8 +107,20 @@ fn compare_backends(choices: &[u16], coverage: &Coverage) -> Result<(), TestCase
         let n = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
         let _ = std::fs::write(format!("{dir}/case-{n:06}.lua"), &source);
     }
-    let rows = run_both(&source).map_err(|e| {
-        TestCaseError::fail(format!("the harness failed: {e}\n--- domain ---\n{source}"))
+    // Half the cases (by their first choice) run every call inside a coroutine.
+    let in_coroutine = choices.first().is_some_and(|c| c % 2 == 1);
+    if in_coroutine {
+        coverage.in_coroutine.set(coverage.in_coroutine.get() + 1);
+    }
+    let mode = if in_coroutine {
+        "every call inside a coroutine"
+    } else {
+        "every call from the main thread"
+    };
+    let rows = run_both(&source, in_coroutine).map_err(|e| {
+        TestCaseError::fail(format!(
+            "the harness failed: {e}\n--- {mode}; domain ---\n{source}"
+        ))
     })?;
     let mut first_ok = false;
     for row in &rows {
@@ -120,7 +141,7 @@ fn compare_backends(choices: &[u16], coverage: &Coverage) -> Result<(), TestCase
         let bad = row.reference.starts_with("BAD") || row.native.starts_with("BAD");
         if bad || (!inconclusive && row.reference != row.native) {
             return Err(TestCaseError::fail(format!(
-                "{}\n  reference: {} {}\n  native:    {} {}\n--- domain (runnable) ---\n{source}",
+                "{}\n  reference: {} {}\n  native:    {} {}\n--- {mode}; domain (runnable) ---\n{source}",
                 row.label, row.reference, row.reference_detail, row.native, row.native_detail
             )));
         }
@@ -140,6 +161,7 @@ fn reference_and_native_agree_on_random_domains() {
         do_calls: Cell::new(0),
         do_ok: Cell::new(0),
         second_on_domain: Cell::new(0),
+        in_coroutine: Cell::new(0),
         cases_run: Cell::new(0),
         first_failure: Cell::new(None),
     };
@@ -162,6 +184,12 @@ fn reference_and_native_agree_on_random_domains() {
         second * 10 >= cases,
         "too few second programs ran on a kept domain lowering: {second} of {cases}"
     );
+    let in_coroutine = coverage.in_coroutine.get();
+    println!("differential: {in_coroutine} of {cases} cases ran inside a coroutine");
+    assert!(
+        in_coroutine * 10 >= cases,
+        "too few cases ran inside a coroutine: {in_coroutine} of {cases}"
+    );
 }
 
 /// The generator itself: the same choices give the same domain, and the empty choice
@@ -173,7 +201,7 @@ fn generator_is_deterministic_and_shrinks_to_a_valid_case() {
     let second = domain_gen::generate(&mut domain_gen::Chooser::new(&choices));
     assert_eq!(first, second);
     let simplest = domain_gen::generate(&mut domain_gen::Chooser::new(&[]));
-    let rows = run_both(&format!("require \"golog\"\n{simplest}")).expect("harness runs");
+    let rows = run_both(&format!("require \"golog\"\n{simplest}"), false).expect("harness runs");
     let do_row = rows
         .iter()
         .find(|r| r.label.starts_with("Do("))

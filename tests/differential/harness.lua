@@ -3,9 +3,21 @@
 -- native_detail}, ... }. An outcome is "ok <canonical result>", "error" (a golog: error,
 -- whatever its text), "INCONCLUSIVE" (the reference ran out of host stack, SPEC §15 rule 29),
 -- or a "BAD ..." string (a malformed error value, or a modified input). CANON is
--- tests/differential/canon.lua's table.
-local REF, NATIVE, N_SOLUTIONS, CANON = ...
+-- tests/differential/canon.lua's table. With IN_COROUTINE, each backend's calls run inside a
+-- coroutine, where the reference runs each call as a coroutine of its own (COMPATIBILITY.md
+-- item 25).
+local REF, NATIVE, N_SOLUTIONS, CANON, IN_COROUTINE = ...
 local canon, error_outcome = CANON.canon, CANON.error_outcome
+
+-- check(backend), inside a coroutine when IN_COROUTINE says so.
+local function run_check(check, backend)
+  if not IN_COROUTINE then return check(backend) end
+  local co = coroutine.create(check)
+  local ok, o, detail = coroutine.resume(co, backend)
+  if not ok then return "BAD the check raised: " .. tostring(o), "" end
+  if coroutine.status(co) ~= "dead" then return "BAD a yield escaped a golog call", "" end
+  return o, detail
+end
 
 local function call(f, ...)
   local results = { pcall(f, ...) }
@@ -26,7 +38,7 @@ local function both(label, inputs, check)
   local outcome = {}
   for i, backend in ipairs({ REF, NATIVE }) do
     use(backend)
-    local o, detail = check(backend)
+    local o, detail = run_check(check, backend)
     if canon(inputs) ~= before then o, detail = "BAD modified input", "" end
     outcome[i], outcome[i + 2] = o, detail
   end
