@@ -81,3 +81,56 @@ fn errors_exit_non_zero_with_a_golog_message() {
     let out = golog(&["no/such/file.lua"]);
     assert!(!out.status.success());
 }
+
+#[test]
+fn help_prints_the_usage_on_stdout_and_succeeds() {
+    for flag in ["--help", "-h"] {
+        let out = golog(&[flag]);
+        assert!(out.status.success(), "{flag}");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            stdout.starts_with("usage: golog FILE.lua"),
+            "{flag}: {stdout}"
+        );
+        assert!(stdout.contains("--backend native|reference"), "{stdout}");
+        assert!(out.stderr.is_empty(), "{flag}");
+    }
+}
+
+#[test]
+fn bad_arguments_say_what_is_wrong_and_exit_non_zero() {
+    let cases: [(&[&str], &str); 6] = [
+        (&[], "golog: no FILE.lua given"),
+        (
+            &["--backend", "fast", "examples/elevator.lua"],
+            "golog: --backend must be native or reference, got 'fast'",
+        ),
+        (
+            &["examples/elevator.lua", "--backend"],
+            "golog: --backend needs native or reference",
+        ),
+        (
+            &["examples/elevator.lua", "--run"],
+            "golog: --run needs a procedure or action name",
+        ),
+        (
+            &["examples/elevator.lua", "examples/control_loop.lua"],
+            "golog: one FILE.lua only, got 'examples/control_loop.lua' too",
+        ),
+        (
+            &["examples/elevator.lua", "--fast"],
+            "golog: unknown option '--fast'",
+        ),
+    ];
+    for (args, wanted) in cases {
+        let out = golog(args);
+        assert!(!out.status.success(), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.starts_with(wanted), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains("\nusage: golog FILE.lua"),
+            "{args:?}: {stderr}"
+        );
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}

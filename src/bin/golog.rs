@@ -29,6 +29,24 @@ return table.concat(parts, " ")
 
 const USAGE: &str = "usage: golog FILE.lua [--backend native|reference] [--run NAME] [--all]";
 
+/// What `--help` prints on stdout.
+const HELP: &str = "\
+usage: golog FILE.lua [--backend native|reference] [--run NAME] [--all]
+
+Runs FILE.lua, a domain file in the paper's format, with `require \"golog\"` answered by
+the chosen backend.
+
+  --backend native|reference  the native backend (the default) or the embedded reference
+  --run NAME                  then Do({{NAME}}, {}) and print its trace, failure flag and time
+  --all                       with --run: count the executions golog.solutions yields
+  -h, --help                  print this and exit";
+
+/// What `parse_args` found: a run to make, or the help to print.
+enum Command {
+    Run(Args),
+    Help,
+}
+
 struct Args {
     file: String,
     reference: bool,
@@ -36,34 +54,42 @@ struct Args {
     all: bool,
 }
 
-fn parse_args() -> Result<Args, String> {
-    let mut args = std::env::args().skip(1);
+fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Command, String> {
+    let mut args = args.into_iter();
     let (mut file, mut reference, mut run, mut all) = (None, false, None, false);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--backend" => match args.next().as_deref() {
                 Some("native") => reference = false,
                 Some("reference") => reference = true,
-                other => return Err(format!("unknown backend {other:?}\n{USAGE}")),
+                Some(other) => {
+                    return Err(format!(
+                        "--backend must be native or reference, got '{other}'\n{USAGE}"
+                    ))
+                }
+                None => return Err(format!("--backend needs native or reference\n{USAGE}")),
             },
-            "--run" => run = Some(args.next().ok_or(USAGE)?),
+            "--run" => match args.next() {
+                Some(name) if !name.starts_with("--") => run = Some(name),
+                _ => return Err(format!("--run needs a procedure or action name\n{USAGE}")),
+            },
             "--all" => all = true,
-            "--help" | "-h" => return Err(USAGE.to_string()),
-            _ if arg.starts_with("--") => return Err(format!("unknown option {arg}\n{USAGE}")),
+            "--help" | "-h" => return Ok(Command::Help),
+            _ if arg.starts_with('-') => return Err(format!("unknown option '{arg}'\n{USAGE}")),
             _ if file.is_none() => file = Some(arg),
-            _ => return Err(USAGE.to_string()),
+            _ => return Err(format!("one FILE.lua only, got '{arg}' too\n{USAGE}")),
         }
     }
-    let file = file.ok_or(USAGE)?;
+    let file = file.ok_or_else(|| format!("no FILE.lua given\n{USAGE}"))?;
     if all && run.is_none() {
         return Err(format!("--all needs --run NAME\n{USAGE}"));
     }
-    Ok(Args {
+    Ok(Command::Run(Args {
         file,
         reference,
         run,
         all,
-    })
+    }))
 }
 
 /// An mlua error as a one-line message: the Lua error's text, without mlua's wrapping and
@@ -130,7 +156,13 @@ fn run(args: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let result = parse_args().and_then(|args| run(&args));
+    let result = parse_args(std::env::args().skip(1)).and_then(|command| match command {
+        Command::Run(args) => run(&args),
+        Command::Help => {
+            println!("{HELP}");
+            Ok(())
+        }
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) if message.starts_with("golog: ") => {
