@@ -5,7 +5,7 @@
 #     corpus on both backends, the differential property tests and the hostile-input suite;
 #     then the hostile-input suite again on the reference.
 #  2. The hostile-input suite's deep-nesting tests again on an unoptimized build, and the
-#     differential property tests, the out-of-memory tests and the hostile-input suite (on
+#     unit tests, the differential property tests, the out-of-memory tests and the hostile-input suite (on
 #     both backends) again under embedded Lua 5.1 and LuaJIT builds (the memory-limit sweep
 #     of random cases under Lua 5.1 only: it is reported as skipped under LuaJIT,
 #     docs/luajit-memory-limit.md).
@@ -70,10 +70,10 @@ rm -f "$unoptimized_log"
 for host in lua51 luajit; do
   memory_sweep=(--test differential_memory)
   if [ "$host" = luajit ]; then memory_sweep=(); fi
-  section "differential property tests, running out of memory, the lowering cache and the hostile-input suite (embedded $host)"
+  section "unit tests, differential property tests, running out of memory, the lowering cache and the hostile-input suite (embedded $host)"
   PROPTEST_CASES="${PROPTEST_CASES:-500}" GOLOG_MEMORY_CASES="${GOLOG_MEMORY_CASES:-200}" \
     cargo test --no-default-features \
-    --features "$host,vendored" --test differential "${memory_sweep[@]}" --test native_memory \
+    --features "$host,vendored" --lib --test differential "${memory_sweep[@]}" --test native_memory \
     --test native_lowering_cache --test hostile
   section "hostile-input suite on the reference (embedded $host)"
   GOLOG_HOSTILE_BACKEND=reference cargo test --no-default-features --features "$host,vendored" --test hostile

@@ -139,7 +139,7 @@ impl fmt::Display for Arg {
         match self {
             Arg::Str(s) => write!(f, "{s}"),
             Arg::Int(i) => write!(f, "{i}"),
-            Arg::Num(n) => write!(f, "{n:?}"),
+            Arg::Num(n) => write!(f, "{}", crate::lua_number::float_text(*n)),
             Arg::Bool(b) => write!(f, "{b}"),
         }
     }

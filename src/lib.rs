@@ -18,6 +18,7 @@ pub mod formula;
 pub mod lower;
 pub mod lowering_cache;
 pub mod lua_host;
+pub mod lua_number;
 pub mod protected;
 pub mod raw_lua;
 pub mod read_log;
