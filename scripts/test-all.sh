@@ -5,8 +5,8 @@
 #     corpus on both backends, the differential property tests and the hostile-input suite;
 #     then the hostile-input suite again on the reference.
 #  2. The hostile-input suite's deep-nesting tests again on an unoptimized build, and the
-#     unit tests, the differential property tests, the out-of-memory tests and the hostile-input suite (on
-#     both backends) again under embedded Lua 5.1 and LuaJIT builds (the memory-limit sweep
+#     unit tests, the differential property tests, the out-of-memory tests and the
+#     hostile-input suite (on both backends) again under embedded Lua 5.1 and LuaJIT builds (the memory-limit sweep
 #     of random cases under Lua 5.1 only: it is reported as skipped under LuaJIT,
 #     docs/luajit-memory-limit.md).
 #  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
