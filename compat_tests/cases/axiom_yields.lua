@@ -12,10 +12,13 @@
 --  * Item 13/§11: after the error the state is usable, also inside the same coroutine; a
 --    coroutine may call Do and yield between calls (the yield is not from an axiom).
 --  * Rule 28: an iterator whose step raised gives nil afterwards.
+--  * A yield inside a coroutine the axiom runs itself does not leave the axiom: it is the
+--    axiom's own control flow, and holds called from that coroutine answers as from the axiom
+--    (rule 24, §10).
 require "golog"
 
 D_fluents = Set{"lit"}
-D_act = Set{"open", "flip", "calm"}
+D_act = Set{"open", "flip", "calm", "inner"}
 D_proc = Set{}
 
 lit = {name = "lit", arity = 0, initially = false}
@@ -26,6 +29,15 @@ open = {name = "open", Poss = function()
 end}
 flip = {name = "flip", Poss = function() return true end}
 calm = {name = "calm", Poss = function(s) return holds({"lit"}, s) end}
+-- An axiom may run a coroutine of its own, which yields to it and calls holds meanwhile.
+inner = {name = "inner", Poss = function(s)
+  local co = coroutine.wrap(function()
+    coroutine.yield(holds({"lit"}, s))
+    return "done"
+  end)
+  local lit_now, finished = co(), co()
+  return lit_now == true and finished == "done"
+end}
 
 
 -- Runs f inside a coroutine with YIELD_IN set; gives what a pcall of the coroutine gave
@@ -78,4 +90,11 @@ return {
     return {co(), co()}
   end, value = {1, 3}},
   {"do", program = {{"flip"}, {"calm"}}, trace = "flip calm", failure = false},
+  -- A yield inside the axiom's own coroutine is the axiom's business: inner is possible
+  -- after flip (lit holds), not before; the same from inside a coroutine.
+  {"do", program = {{"flip"}, {"inner"}}, trace = "flip inner", failure = false},
+  {"do", program = {{"inner"}}, trace = "", failure = true},
+  {"lua", run = function(g)
+    return in_coroutine(nil, function() return #g.Do({{"flip"}, {"inner"}}, {}) end)
+  end, value = "no error: 2"},
 }
