@@ -2,11 +2,11 @@
 -- coroutine or not, and the search does not go on when the coroutine is resumed
 -- (COMPATIBILITY item 25).
 -- Why:
---  * Do, solutions, holds and has_fval run to their end before they return (SPEC §3, §10):
---    nothing of a search can be suspended. Native calls axioms from C, where Lua refuses a
---    yield ("attempt to yield across ... C-call boundary"); outside a coroutine Lua refuses
---    it too ("attempt to yield from outside a coroutine" on Lua 5.4). Either way it is an
---    error raised in the axiom, so item 14 prefixes it: "golog: open.Poss(): ...", "golog:
+--  * Do, solutions, holds and has_fval return their results (SPEC §9, §10): nothing of a
+--    search can be suspended. Native calls axioms from C, where Lua refuses a yield
+--    ("attempt to yield across ... C-call boundary"); outside a coroutine Lua refuses it too
+--    ("attempt to yield from outside a coroutine" on Lua 5.4). Either way it is an error
+--    raised in the axiom, so item 14 prefixes it: "golog: open.Poss(): ...", "golog:
 --    on.initially(): ...". The messages' wording is Lua's and differs by host, so only the
 --    origin and "yield" are checked.
 --  * Item 13/§11: after the error the state is usable, also inside the same coroutine; a
