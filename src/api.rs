@@ -381,14 +381,14 @@ fn solutions_impl(lua: &Lua, args: &MultiValue) -> Result<Vec<Value>> {
         // `lost` (api.lua): the wrapper's previous call of this step did not come back, so
         // it raised; unless that call is still running (a call from inside its own search,
         // refused below), the iterator has had an error and gives nil (SPEC §15 rule 28).
-        .create_function(move |lua, lost: Value| {
+        .create_function(move |lua, lost: bool| {
             entry(lua, || {
                 let shared = shared(lua);
                 if shared.axiom_depth.get() > 0 {
                     return Err(Error::InsideAxiom);
                 }
                 let mut slot = state.try_borrow_mut().map_err(|_| Error::InsideAxiom)?;
-                if !matches!(lost, Value::Nil | Value::Boolean(false)) {
+                if lost {
                     *slot = None;
                 }
                 let Some(machine) = slot.as_mut() else {
