@@ -138,7 +138,7 @@ impl fmt::Display for Arg {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Arg::Str(s) => write!(f, "{s}"),
-            Arg::Int(i) => write!(f, "{i}"),
+            Arg::Int(i) => write!(f, "{}", crate::lua_number::integer_text(*i)),
             Arg::Num(n) => write!(f, "{}", crate::lua_number::float_text(*n)),
             Arg::Bool(b) => write!(f, "{b}"),
         }
@@ -162,5 +162,35 @@ impl fmt::Display for Execution {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let actions: Vec<String> = self.actions.iter().map(ToString::to_string).collect();
         write!(f, "{}", actions.join(" "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Golog;
+
+    /// A number argument reads in the trace as Lua's `tostring` writes it, on every host
+    /// (on Lua 5.1 and LuaJIT mlua reads an integral float as an integer).
+    #[test]
+    fn a_number_argument_is_traced_as_tostring_writes_it() -> mlua::Result<()> {
+        let golog = Golog::new()?;
+        golog.load_domain(
+            r#"
+            D_fluents = Set{}
+            D_act = Set{"go"}
+            D_proc = Set{}
+            go = {name = "go", Poss = function() return true end}
+            "#,
+            "domain",
+        )?;
+        for number in ["1e15", "2.5", "0.1 + 0.2", "-0.0", "1/0", "3", "2^53"] {
+            let execution = golog.run(&format!("{{{{\"go\", {{{number}}}}}}}"))?;
+            let wanted: String = golog
+                .lua()
+                .load(format!("return 'go(' .. tostring({number}) .. ')'"))
+                .eval()?;
+            assert_eq!(execution.to_string(), wanted, "{number}");
+        }
+        Ok(())
     }
 }

@@ -1,7 +1,7 @@
-//! A Lua float written as the host's `tostring` writes it, for the trace notation of the Rust
-//! API (COMPATIBILITY.md item 15: numbers as `tostring` gives them).
+//! A Lua number written as the host's `tostring` writes it, for the trace notation of the
+//! Rust API (COMPATIBILITY.md item 15: numbers as `tostring` gives them).
 //!
-//! In: an `f64`. Out: C's `%.14g` of it (Lua's `LUAI_NUMFFORMAT`), with Lua 5.4's `.0` after a
+//! In: an `f64` (or an `i64` mlua read). Out: C's `%.14g` of it (Lua's `LUAI_NUMFFORMAT`), with Lua 5.4's `.0` after a
 //! float that looks like an integer; NaN as the C library writes it (`-nan` when its sign bit
 //! is set) on Lua 5.1 and 5.4, and `nan` on LuaJIT, whose formatter ignores the sign.
 //! Invariant: the same text as the embedded Lua's `tostring`, which the tests check.
@@ -24,6 +24,16 @@ pub fn float_text(n: f64) -> String {
         return text + ".0";
     }
     text
+}
+
+/// `tostring(i)` for a number that mlua read as the integer `i`. On Lua 5.4 it is an integer;
+/// on Lua 5.1 and LuaJIT every number is a float (mlua reads one with an integral value as an
+/// integer), which `tostring` writes as `%.14g`: 1e15 as `1e+15`.
+pub fn integer_text(i: i64) -> String {
+    if cfg!(feature = "lua54") {
+        return i.to_string();
+    }
+    float_text(i as f64)
 }
 
 /// C's `%.14g` of a finite `n`: fixed notation when the exponent of its rounded value is
