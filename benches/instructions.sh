@@ -28,6 +28,7 @@ CASES=(
   "queens 8 first 2 4"
   "queens 8 all 1 2"
   "maze 5 first 1 2"
+  "queens_scan 8 all 1 2"
 )
 
 tmp=$(mktemp -d)

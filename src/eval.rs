@@ -353,10 +353,30 @@ impl Machine {
                 }
                 Alternative::Witnesses { solver, then } => {
                     let then = *then;
-                    if solver.next(self.ctx(host))? {
-                        let env = env_of(solver.bindings());
-                        self.cont =
-                            cons(&mut self.spare, Item::Run(then, env), choice.cont.clone());
+                    let lead = leading_action(&self.program, then);
+                    while solver.next(self.ctx(host))? {
+                        let Some((action, seq)) = lead else {
+                            let env = env_of(solver.bindings());
+                            let cont = choice.cont.clone();
+                            self.cont = cons(&mut self.spare, Item::Run(then, env), cont);
+                            self.choices.push(choice);
+                            return Ok(true);
+                        };
+                        // What running `then` in the witness's bindings would do first: its
+                        // leading action, tried here; a witness whose action is not possible
+                        // is followed by the next one at once, without the frames and the
+                        // frame variables that running `then` would make and drop.
+                        if !self.attempt(action, solver.bindings(), host)? {
+                            continue;
+                        }
+                        let cont = choice.cont.clone();
+                        self.cont = match seq {
+                            Some(seq) => {
+                                let env = env_of(solver.bindings());
+                                cons(&mut self.spare, Item::SeqFrom(seq, 1, env), cont)
+                            }
+                            None => cont,
+                        };
                         self.choices.push(choice);
                         return Ok(true);
                     }
@@ -397,6 +417,38 @@ impl Machine {
         Solver::new(formula, self.node, bindings)
     }
 
+    /// Attempts the primitive action statement `stmt` in the frame `env`: counts it (SPEC §15
+    /// rule 25), calls its `Poss` and, when that holds, performs it. False when it is not
+    /// possible.
+    fn attempt(&mut self, stmt: StmtId, env: &[Option<Term>], host: &dyn Host) -> Result<bool> {
+        let Stmt::Action { action, args } = self.program.stmt(stmt) else {
+            return Ok(false);
+        };
+        self.steps += 1;
+        if let Some(limit) = self.limits.max_steps {
+            if self.steps > limit {
+                return Err(Error::StepsExhausted {
+                    path: self.program.stmt_path(stmt).to_string(),
+                    limit,
+                });
+            }
+        }
+        // The arguments go into a list kept for the purpose (no allocation per action
+        // tried), and from there into the tree if Poss holds.
+        self.args.clear();
+        self.args.extend(args.iter().map(|a| resolve(*a, env)));
+        if !host.possible(&self.world, *action, &self.args, self.node)? {
+            return Ok(false);
+        }
+        let mut tree = self.world.tree.borrow_mut();
+        self.node = tree.child(self.node, *action, &self.args);
+        if tree.depth(self.node) > self.longest.depth(&tree) {
+            self.longest.node = self.node;
+            self.longest.lost = false;
+        }
+        Ok(true)
+    }
+
     /// Runs one statement; the continuation after it is `self.cont`. False when it fails.
     fn run(&mut self, mut stmt: StmtId, mut env: Env, host: &dyn Host) -> Result<bool> {
         let program = self.program.clone();
@@ -415,31 +467,7 @@ impl Machine {
                     }
                     stmt = *first;
                 }
-                Stmt::Action { action, args } => {
-                    self.steps += 1;
-                    if let Some(limit) = self.limits.max_steps {
-                        if self.steps > limit {
-                            return Err(Error::StepsExhausted {
-                                path: program.stmt_path(stmt).to_string(),
-                                limit,
-                            });
-                        }
-                    }
-                    // The arguments go into a list kept for the purpose (no allocation per
-                    // action tried), and from there into the tree if Poss holds.
-                    self.args.clear();
-                    self.args.extend(args.iter().map(|a| resolve(*a, &env)));
-                    if !host.possible(&self.world, *action, &self.args, self.node)? {
-                        return Ok(false);
-                    }
-                    let mut tree = self.world.tree.borrow_mut();
-                    self.node = tree.child(self.node, *action, &self.args);
-                    if tree.depth(self.node) > self.longest.depth(&tree) {
-                        self.longest.node = self.node;
-                        self.longest.lost = false;
-                    }
-                    return Ok(true);
-                }
+                Stmt::Action { .. } => return self.attempt(stmt, &env, host),
                 Stmt::Call { proc, args } => {
                     if self.depth >= self.limits.max_depth {
                         return Err(Error::DepthExceeded {
@@ -579,7 +607,22 @@ impl Machine {
     }
 }
 
-fn resolve(operand: crate::ast::Operand, env: &Env) -> Term {
+/// The primitive action a statement runs first when it is one, or the first of a sequence:
+/// the action statement, and the sequence when the action is its first item of several.
+fn leading_action(program: &Program, stmt: StmtId) -> Option<(StmtId, Option<StmtId>)> {
+    match program.stmt(stmt) {
+        Stmt::Action { .. } => Some((stmt, None)),
+        Stmt::Seq(items) => match items.first() {
+            Some(&first) if matches!(program.stmt(first), Stmt::Action { .. }) => {
+                Some((first, (items.len() > 1).then_some(stmt)))
+            }
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+fn resolve(operand: crate::ast::Operand, env: &[Option<Term>]) -> Term {
     match operand {
         crate::ast::Operand::Const(term) => term,
         // The lowering guarantees that every variable in a statement is bound.

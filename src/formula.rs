@@ -16,7 +16,7 @@ use smallvec::SmallVec;
 use crate::ast::{CmpOp, Formula, FormulaId, Operand, Program, Slot};
 use crate::error::{Error, Result};
 use crate::situation::NodeId;
-use crate::term::{compare, Term};
+use crate::term::{compare, Term, Tuple};
 use crate::world::{Host, World};
 
 /// What a solver needs to read: the program, the world and the host behind the axioms.
@@ -183,72 +183,102 @@ impl Solver {
 
     /// Resumes the newest choice point with an alternative left.
     fn backtrack(&mut self, ctx: Ctx<'_>) -> Result<bool> {
-        while let Some(choice) = self.choices.pop() {
-            self.undo_to(choice.trail_len);
-            match choice.alternative {
-                Alternative::Or { formula, next } => {
-                    let Formula::Or { parts, ground } = ctx.program.formula(formula) else {
-                        continue;
+        while let Some(last) = self.choices.last() {
+            let (trail_len, atom) = match last.alternative {
+                Alternative::Atom { formula, after } => (last.trail_len, Some((formula, after))),
+                Alternative::Or { .. } => (last.trail_len, None),
+            };
+            self.undo_to(trail_len);
+            if let Some((formula, after)) = atom {
+                // The atom's next tuple: its choice point stays in place, moved on to it.
+                let Some((slot, tuple)) = self.next_match(formula, Some(after), ctx)? else {
+                    self.choices.pop();
+                    continue;
+                };
+                if let Some(last) = self.choices.last_mut() {
+                    last.alternative = Alternative::Atom {
+                        formula,
+                        after: slot,
                     };
-                    if next + 1 < parts.len() {
-                        self.choices.push(Choice {
-                            alternative: Alternative::Or {
-                                formula,
-                                next: next + 1,
-                            },
-                            goals: choice.goals.clone(),
-                            trail_len: choice.trail_len,
-                        });
-                    }
-                    let goal = if *ground {
-                        Goal::Once(parts[next])
-                    } else {
-                        Goal::Solve(parts[next])
-                    };
-                    self.goals = push(goal, choice.goals);
-                    return Ok(true);
+                    self.goals = last.goals.clone();
                 }
-                Alternative::Atom { formula, after } => {
-                    self.goals = choice.goals;
-                    if self.enumerate_atom(formula, Some(after), ctx)? {
-                        return Ok(true);
-                    }
-                }
+                self.bind_match(formula, &tuple, ctx);
+                return Ok(true);
             }
+            let Some(Choice {
+                alternative: Alternative::Or { formula, next },
+                goals,
+                trail_len,
+            }) = self.choices.pop()
+            else {
+                continue;
+            };
+            let Formula::Or { parts, ground } = ctx.program.formula(formula) else {
+                continue;
+            };
+            if next + 1 < parts.len() {
+                self.choices.push(Choice {
+                    alternative: Alternative::Or {
+                        formula,
+                        next: next + 1,
+                    },
+                    goals: goals.clone(),
+                    trail_len,
+                });
+            }
+            let goal = if *ground {
+                Goal::Once(parts[next])
+            } else {
+                Goal::Solve(parts[next])
+            };
+            self.goals = push(goal, goals);
+            return Ok(true);
         }
         Ok(false)
     }
 
-    /// Binds the atom's unbound variables to the first matching tuple after `after`, and
-    /// leaves a choice point for the tuples after it.
-    fn enumerate_atom(
-        &mut self,
-        formula: FormulaId,
-        after: Option<u32>,
-        ctx: Ctx<'_>,
-    ) -> Result<bool> {
-        let Formula::Atom { fluent, args } = ctx.program.formula(formula) else {
+    /// Binds the atom's unbound variables to its first matching tuple, and leaves a choice
+    /// point for the tuples after it.
+    fn enumerate_atom(&mut self, formula: FormulaId, ctx: Ctx<'_>) -> Result<bool> {
+        let Some((slot, tuple)) = self.next_match(formula, None, ctx)? else {
             return Ok(false);
         };
-        let bindings = &self.bindings;
-        let found =
-            ctx.world
-                .fluents
-                .scan(ctx.world, ctx.host, *fluent, self.node, after, |tuple| {
-                    matches(args, bindings, tuple)
-                })?;
-        let Some((slot, tuple)) = found else {
-            return Ok(false);
-        };
-        let trail_len = self.trail.len();
         self.choices.push(Choice {
             alternative: Alternative::Atom {
                 formula,
                 after: slot,
             },
             goals: self.goals.clone(),
-            trail_len,
+            trail_len: self.trail.len(),
         });
+        self.bind_match(formula, &tuple, ctx);
+        Ok(true)
+    }
+
+    /// The first tuple after slot `after` (or the first of all) that matches the atom in the
+    /// current bindings, with its slot.
+    fn next_match(
+        &self,
+        formula: FormulaId,
+        after: Option<u32>,
+        ctx: Ctx<'_>,
+    ) -> Result<Option<(u32, Tuple)>> {
+        let Formula::Atom { fluent, args } = ctx.program.formula(formula) else {
+            return Ok(None);
+        };
+        let bindings = &self.bindings;
+        ctx.world
+            .fluents
+            .scan(ctx.world, ctx.host, *fluent, self.node, after, |tuple| {
+                matches(args, bindings, tuple)
+            })
+    }
+
+    /// Binds the atom's variables that are unbound to the terms of `tuple`.
+    fn bind_match(&mut self, formula: FormulaId, tuple: &[Term], ctx: Ctx<'_>) {
+        let Formula::Atom { args, .. } = ctx.program.formula(formula) else {
+            return;
+        };
         for (i, arg) in args.iter().enumerate() {
             if let Operand::Var(slot) = *arg {
                 if self.bindings[slot as usize].is_none() {
@@ -256,7 +286,6 @@ impl Solver {
                 }
             }
         }
-        Ok(true)
     }
 
     /// Runs one goal; false when it fails.
@@ -269,7 +298,7 @@ impl Solver {
                     .world
                     .fluents
                     .contains(ctx.world, ctx.host, *fluent, self.node, &tuple),
-                None => self.enumerate_atom(formula, None, ctx),
+                None => self.enumerate_atom(formula, ctx),
             },
             Formula::And(parts) => {
                 for part in parts.iter().rev() {
