@@ -142,6 +142,11 @@ impl LuaHost {
             let mut sits = self.sits.borrow_mut();
             let sit = &mut sits[index];
             sit.pinned += 1;
+            // Already there (the next witness of a `pi`, tried at the same node): nothing to
+            // move, and no handle of the table to make.
+            if sit.node == node && sit.len == world.tree.borrow().depth(node) as usize {
+                return Ok(index);
+            }
             (sit.table.clone(), sit.node, sit.len)
         };
         let len = self.move_table(lua, world, &table, from, len, node)?;
