@@ -353,19 +353,21 @@ impl Machine {
                 }
                 Alternative::Witnesses { solver, then } => {
                     let then = *then;
-                    let lead = leading_action(&self.program, then);
-                    while solver.next(self.ctx(host))? {
-                        let Some((action, seq)) = lead else {
+                    let Some((action, seq)) = leading_action(&self.program, then) else {
+                        if solver.next(self.ctx(host))? {
                             let env = env_of(solver.bindings());
                             let cont = choice.cont.clone();
                             self.cont = cons(&mut self.spare, Item::Run(then, env), cont);
                             self.choices.push(choice);
                             return Ok(true);
-                        };
-                        // What running `then` in the witness's bindings would do first: its
-                        // leading action, tried here; a witness whose action is not possible
-                        // is followed by the next one at once, without the frames and the
-                        // frame variables that running `then` would make and drop.
+                        }
+                        continue;
+                    };
+                    // What running `then` in a witness's bindings would do first: its leading
+                    // action, tried here; a witness whose action is not possible is followed
+                    // by the next one at once, without the frames and the frame variables
+                    // that running `then` would make and drop.
+                    while solver.next(self.ctx(host))? {
                         if !self.attempt(action, solver.bindings(), host)? {
                             continue;
                         }

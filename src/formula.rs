@@ -184,11 +184,11 @@ impl Solver {
     /// Resumes the newest choice point with an alternative left.
     fn backtrack(&mut self, ctx: Ctx<'_>) -> Result<bool> {
         while let Some(last) = self.choices.last() {
-            let (trail_len, atom) = match last.alternative {
-                Alternative::Atom { formula, after } => (last.trail_len, Some((formula, after))),
-                Alternative::Or { .. } => (last.trail_len, None),
+            let atom = match last.alternative {
+                Alternative::Atom { formula, after } => Some((formula, after)),
+                Alternative::Or { .. } => None,
             };
-            self.undo_to(trail_len);
+            self.undo_to(last.trail_len);
             if let Some((formula, after)) = atom {
                 // The atom's next tuple: its choice point stays in place, moved on to it.
                 let Some((slot, tuple)) = self.next_match(formula, Some(after), ctx)? else {

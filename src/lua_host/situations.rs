@@ -13,7 +13,7 @@ use smallvec::SmallVec;
 use super::{host_error, LuaHost};
 use crate::error::Result;
 use crate::raw_lua;
-use crate::situation::NodeId;
+use crate::situation::{NodeId, Tree};
 use crate::term::{StrId, Term};
 use crate::world::World;
 
@@ -76,8 +76,7 @@ impl LuaHost {
     ) -> Result<usize> {
         let (keep, path) = {
             let tree = world.tree.borrow();
-            // A table moved off a dropped node (`forget_from`) still holds its entries.
-            if from == node && len == tree.depth(node) as usize {
+            if stands_for(&tree, from, len, node) {
                 return Ok(len);
             }
             let common = tree.common_ancestor(from, node);
@@ -144,7 +143,7 @@ impl LuaHost {
             sit.pinned += 1;
             // Already there (the next witness of a `pi`, tried at the same node): nothing to
             // move, and no handle of the table to make.
-            if sit.node == node && sit.len == world.tree.borrow().depth(node) as usize {
+            if stands_for(&world.tree.borrow(), sit.node, sit.len, node) {
                 return Ok(index);
             }
             (sit.table.clone(), sit.node, sit.len)
@@ -155,4 +154,11 @@ impl LuaHost {
         sits[index].len = len;
         Ok(index)
     }
+}
+
+/// Whether a table that stands for `from` with `len` entries holds the situation of `node`
+/// already. A table moved off a dropped node (`forget_from`) still holds its entries, so the
+/// node alone does not tell: its length must be the node's depth too.
+fn stands_for(tree: &Tree, from: NodeId, len: usize, node: NodeId) -> bool {
+    from == node && len == tree.depth(node) as usize
 }
