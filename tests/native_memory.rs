@@ -220,7 +220,16 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
 /// uses: each `Do` of the paper's program succeeds or fails, and once the limit is lifted the
 /// state gives the paper's trace again. (Memory running out just after an axiom returned
 /// used to leave the reference marked as inside an axiom, refusing every later `Do`.)
+///
+/// Not run under the embedded LuaJIT: there this loop, which runs no golog code in Rust,
+/// crashed in 1 of 30 runs of the file (`LuaJIT ASSERT lj_obj.h:911: checklivetv`, a freed
+/// table still referenced), the upstream crash of docs/luajit-memory-limit.md. cargo lists it
+/// as ignored there and scripts/test-all.sh reports it as SKIPPED.
 #[test]
+#[cfg_attr(
+    feature = "luajit",
+    ignore = "the embedded LuaJIT crashes under mlua's memory limit (docs/luajit-memory-limit.md)"
+)]
 fn the_reference_stays_usable_wherever_memory_runs_out() -> Result<()> {
     let lua = reference_state()?;
     lua.load(native_common::TRACE).exec()?;
