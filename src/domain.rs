@@ -21,6 +21,9 @@ pub struct Fluent {
     pub arity: usize,
     /// `initially`: a function to call, or a value to read.
     pub initially: Initially,
+    /// Whether some action has an effect axiom on it. A fluent that none changes (a rigid
+    /// one: `col` and `nextRow` of the queens) has its initial value at every node.
+    pub changed: bool,
 }
 
 #[derive(Debug, Clone)]

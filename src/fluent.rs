@@ -415,6 +415,12 @@ impl FluentStore {
             if current == target {
                 return Ok(());
             }
+            if !world.domain.fluents[fluent as usize].changed {
+                // No effect axiom of any action changes it (the only source of edits): its
+                // value is the initial one at every node, and there is nothing to walk.
+                cell.try_borrow_mut().map_err(|_| busy())?.node = Some(target);
+                return Ok(());
+            }
             let tree = world.tree.try_borrow().map_err(|_| busy())?;
             let common = tree.common_ancestor(current, target);
             if common != current {

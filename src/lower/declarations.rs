@@ -156,6 +156,7 @@ impl Lowerer<'_> {
             name,
             arity,
             initially,
+            changed: !effects.is_empty(),
         });
         domain.names.insert(name, Named::Fluent(fluent));
         for (action, axiom) in effects {
