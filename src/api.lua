@@ -290,7 +290,8 @@ local getinfo = debug and debug.getinfo
 function helpers.visible_params(axioms, n)
   local counts = {}
   for i = 1, n do
-    local info = getinfo and getinfo(axioms[i], "u")
+    local f = axioms[i] -- an axiom function, or an action's name (a string)
+    local info = getinfo and type(f) == "function" and getinfo(f, "u")
     if info and info.nparams and info.isvararg == false then
       counts[i] = info.nparams
     else

@@ -12,7 +12,8 @@ use crate::ast::{ActionId, FluentId, ProcId, StmtId};
 use crate::error::Result;
 use crate::term::{StrId, Tuple};
 
-/// Index of an axiom function (or an `initially` value) in the host's axiom table.
+/// Index of an axiom function (or an `initially` value, or an action's name) in the host's
+/// axiom table.
 pub type AxiomId = u32;
 
 #[derive(Debug, Clone)]
@@ -37,6 +38,9 @@ pub enum Initially {
 #[derive(Debug, Clone)]
 pub struct Action {
     pub name: StrId,
+    /// Where the axiom table holds `name` as a Lua string, which every `{name, args}` entry
+    /// of a situation table of this action is given (made once, not at every entry).
+    pub name_value: AxiomId,
     pub poss: AxiomId,
     /// The fluents this action changes, each with its effect axiom.
     pub effects: Vec<(FluentId, AxiomId)>,

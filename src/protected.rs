@@ -11,7 +11,7 @@
 //! and kept in the registry under the address of a static, and each job fetches it with a
 //! raw read, which allocates nothing and so cannot raise.
 //!
-//! In: a job (a closure over the raw stack) and at most one table argument. Out: the value
+//! In: a job (a closure over the raw stack) and the tables it works on. Out: the value
 //! the job left on top of the stack, or the error it raised. Invariant: a job owns nothing
 //! with a destructor (only references), so a `longjmp` out of it skips no drop; the stack is
 //! restored to what it was on every path.
@@ -89,21 +89,22 @@ unsafe fn push_run_job(state: *mut ffi::lua_State) -> bool {
     }
 }
 
-/// Runs `job` under `lua_pcall` on the current thread's stack, with `arg` (if any) at index 1,
-/// and returns the value it leaves on top (`Nil` when it leaves none).
+/// Runs `job` under `lua_pcall` on the current thread's stack, with the tables `args` at
+/// indices 1.., and returns the value it leaves on top (`Nil` when it leaves none).
 ///
 /// # Safety
 /// `job` must own nothing with a destructor (a Lua error unwinds out of it without running
-/// drops) and may use the stack only from index 1 up, at most LUA_MINSTACK slots (see `run_job`).
+/// drops) and may use the stack only above its arguments, at most LUA_MINSTACK slots (see
+/// `run_job`).
 pub unsafe fn protected(
     lua: &Lua,
-    arg: Option<&Table>,
+    args: &[&Table],
     mut job: impl FnMut(*mut ffi::lua_State),
 ) -> mlua::Result<Value> {
     lua.exec_raw_lua(|raw| {
         let state = raw.state();
         let top = ffi::lua_gettop(state);
-        if ffi::lua_checkstack(state, 3) == 0 {
+        if ffi::lua_checkstack(state, (2 + args.len()) as c_int) == 0 {
             return Err(mlua::Error::StackError);
         }
         if !push_run_job(state) {
@@ -114,14 +115,13 @@ pub unsafe fn protected(
         }
         let mut job: Job = &mut job;
         ffi::lua_pushlightuserdata(state, (&mut job as *mut Job).cast());
-        let mut nargs = 1;
-        if let Some(table) = arg {
-            if let Err(e) = raw.push(table) {
+        for table in args {
+            if let Err(e) = raw.push(*table) {
                 ffi::lua_settop(state, top);
                 return Err(e);
             }
-            nargs = 2;
         }
+        let nargs = (1 + args.len()) as c_int;
         let status = ffi::lua_pcall(state, nargs, 1, 0);
         if status != ffi::LUA_OK {
             let message = string_at(state, -1);

@@ -51,7 +51,7 @@ mod fast_read_tests;
 mod same_program_tests;
 
 pub use atom::atom_query;
-pub use build::{fill_list, move_situation, new_list, new_tuple_list};
+pub use build::{fill_list, move_situation, new_list, new_tuple_list, EntryShape};
 pub use check::{reads_unchanged, same_program, value_is, CheckPart, CheckStep, Expected};
 pub use retract::retract_function;
 pub use value::{flatten, BadValue, Fast, Given, Ours, ReadValue, Room};

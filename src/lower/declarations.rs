@@ -187,15 +187,18 @@ impl Lowerer<'_> {
                 ))
             }
         };
+        let name_value = self.store_name(name)?;
         let domain = self.domain_mut()?;
         while domain.actions.len() <= id as usize {
             domain.actions.push(Action {
                 name,
+                name_value: 0,
                 poss: 0,
                 effects: Vec::new(),
             });
         }
         domain.actions[id as usize].name = name;
+        domain.actions[id as usize].name_value = name_value;
         domain.actions[id as usize].poss = poss;
         domain.names.insert(name, Named::Action(id));
         Ok(())
@@ -269,6 +272,7 @@ impl Lowerer<'_> {
             for (_, id) in &sets[1] {
                 domain.actions.push(Action {
                     name: *id,
+                    name_value: 0,
                     poss: 0,
                     effects: Vec::new(),
                 });

@@ -252,6 +252,20 @@ impl<'a> Lowerer<'a> {
         Ok(self.n_axioms)
     }
 
+    /// Stores the Lua string of `name` in the axiom table (an action's name, which the host
+    /// writes into every situation entry of that action); its index there.
+    fn store_name(&mut self, name: StrId) -> Result<AxiomId> {
+        self.n_axioms += 1;
+        if let Some(axioms) = &self.axioms {
+            let string = self
+                .lua
+                .create_string(self.interner.bytes(name))
+                .map_err(host)?;
+            axioms.raw_set(self.n_axioms, string).map_err(host)?;
+        }
+        Ok(self.n_axioms)
+    }
+
     fn env(&self) -> Result<&Table> {
         self.env
             .as_ref()

@@ -14,7 +14,7 @@ use super::{host_error, LuaHost};
 use crate::error::Result;
 use crate::raw_lua;
 use crate::situation::{NodeId, Tree};
-use crate::term::{StrId, Term};
+use crate::term::Term;
 use crate::world::World;
 
 /// A pooled situation table, the node it stands for (with `len` entries), and how many
@@ -87,7 +87,8 @@ impl LuaHost {
     }
 
     /// Drops the entries of a situation table after `keep` (of `len`) and appends a new
-    /// `{name, args}` for each node of `path` (`raw_lua::move_situation`).
+    /// `{name, args}` for each node of `path` (`raw_lua::move_situation`), the name being the
+    /// string the lowering stored in the axiom table.
     fn fill(
         &self,
         lua: &Lua,
@@ -99,19 +100,26 @@ impl LuaHost {
     ) -> Result<()> {
         // Copied out of the tree, so that no borrow of it is held while Lua runs (inline for
         // the few actions and arguments of a usual move).
-        let mut names: SmallVec<[(StrId, usize); 4]> = SmallVec::with_capacity(path.len());
+        let mut shapes: SmallVec<[raw_lua::EntryShape; 4]> = SmallVec::with_capacity(path.len());
         let mut terms: SmallVec<[Term; 8]> = SmallVec::new();
         {
             let tree = world.tree.borrow();
             for n in path {
                 let (action, args) = tree.action(*n);
-                names.push((world.domain.actions[action as usize].name, args.len()));
+                shapes.push((world.domain.actions[action as usize].name_value, args.len()));
                 terms.extend_from_slice(args);
             }
         }
         let interner = world.interner.borrow();
-        raw_lua::move_situation(lua, table, keep, len, &names, &terms, &interner)
-            .map_err(host_error)
+        raw_lua::move_situation(
+            lua,
+            (table, &self.axioms),
+            (keep, len),
+            &shapes,
+            &terms,
+            &interner,
+        )
+        .map_err(host_error)
     }
 
     /// A pooled situation table moved to `node` and pinned; its index in the pool.

@@ -13,7 +13,7 @@ use mlua::{ffi, Lua, Table, Value};
 
 use super::Ours;
 use crate::protected::protected;
-use crate::term::{Interner, StrId, Term, Tuple};
+use crate::term::{Interner, Term, Tuple};
 
 /// Pushes a term as the Lua value it was given as (rule 14): mlua's own pushes for each kind.
 ///
@@ -90,7 +90,7 @@ fn build_list(
     // `protected::run_job`); the list is left on the stack as the result. Indices are within
     // the lengths given.
     let list = unsafe {
-        protected(lua, None, |state| {
+        protected(lua, &[], |state| {
             ffi::lua_createtable(state, size_hint(tuples.len()), 0);
             for (i, tuple) in tuples.iter().enumerate() {
                 push_terms_table(state, tuple, interner);
@@ -107,26 +107,32 @@ fn build_list(
     }
 }
 
+/// Where a situation entry's name is: the index of the action's name in the axiom table
+/// (`Action::name_value`), and its number of arguments.
+pub type EntryShape = (u32, usize);
+
 /// Moves a situation table (SPEC §9's layout) that holds `len` actions to one that keeps the
-/// first `keep` and then holds a new `{name, args}` table per action of `actions` (its name
-/// and its number of arguments, which are the next ones of `terms`), with raw writes (an
-/// axiom may have given the table a metatable: SPEC §15 rule 22).
+/// first `keep` and then holds a new `{name, args}` table per action of `actions` (its name,
+/// read raw from `axioms`, and its number of arguments, which are the next ones of `terms`),
+/// with raw writes (an axiom may have given the table a metatable: SPEC §15 rule 22). The
+/// name is the string the lowering made: interning it again in Lua, which hashes it and
+/// looks it up, took 520 instructions for `place` on LuaJIT, against 20 for this read.
 pub fn move_situation(
     lua: &Lua,
-    table: &Table,
-    keep: usize,
-    len: usize,
-    actions: &[(StrId, usize)],
+    (table, axioms): (&Table, &Table),
+    (keep, len): (usize, usize),
+    actions: &[EntryShape],
     terms: &[Term],
     interner: &Interner,
 ) -> mlua::Result<()> {
-    // SAFETY: `protected` runs the closure under lua_pcall with the table at index 1, so
-    // running out of memory while a table or string is made unwinds (longjmp) to its pcall,
-    // not past a Rust frame with a destructor: the closure owns nothing. It uses three stack
-    // slots (an entry, its arguments, a term), within the LUA_MINSTACK free slots of the C
-    // function it runs in (see `protected::run_job`); nothing is left on the stack.
+    // SAFETY: `protected` runs the closure under lua_pcall with the table at index 1 and the
+    // axiom table at 2, so running out of memory while a table or string is made unwinds
+    // (longjmp) to its pcall, not past a Rust frame with a destructor: the closure owns
+    // nothing. It uses three stack slots above them (an entry, its arguments, a term), within
+    // the LUA_MINSTACK free slots of the C function it runs in (see `protected::run_job`);
+    // lua_rawgeti reads without a metamethod or an allocation. Nothing is left on the stack.
     unsafe {
-        protected(lua, Some(table), |state| {
+        protected(lua, &[table, axioms], |state| {
             for i in (keep + 1..=len).rev() {
                 ffi::lua_pushnil(state);
                 ffi::lua_rawseti(state, 1, i as ffi::lua_Integer);
@@ -136,7 +142,7 @@ pub fn move_situation(
                 let (args, after) = rest.split_at(n_args.min(rest.len()));
                 rest = after;
                 ffi::lua_createtable(state, 2, 0);
-                push_term(state, Term::Str(name), interner);
+                ffi::lua_rawgeti(state, 2, ffi::lua_Integer::from(name));
                 ffi::lua_rawseti(state, -2, 1);
                 push_terms_table(state, args, interner);
                 ffi::lua_rawseti(state, -2, 2);
