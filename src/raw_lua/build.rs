@@ -125,6 +125,9 @@ pub fn move_situation(
     terms: &[Term],
     interner: &Interner,
 ) -> mlua::Result<()> {
+    if actions.is_empty() {
+        return truncate_situation(lua, table, keep, len);
+    }
     // SAFETY: `protected` runs the closure under lua_pcall with the table at index 1 and the
     // axiom table at 2, so running out of memory while a table or string is made unwinds
     // (longjmp) to its pcall, not past a Rust frame with a destructor: the closure owns
@@ -152,6 +155,41 @@ pub fn move_situation(
         })?;
     }
     Ok(())
+}
+
+/// Drops the entries of a situation table after `keep` (of `len`), the move back to an
+/// ancestor: without a protected call (which cost about 1 100 instructions on LuaJIT, more
+/// than the writes), since writing nil to a key the table holds allocates nothing.
+fn truncate_situation(lua: &Lua, table: &Table, keep: usize, len: usize) -> mlua::Result<()> {
+    lua.exec_raw_lua(|raw| {
+        let state = raw.state();
+        // SAFETY: room is made for the table and one value (lua_checkstack fails without
+        // raising); pushing the table moves an existing value. lua_rawgeti reads without a
+        // metamethod or an allocation; lua_rawseti writes nil only where the read found a
+        // value, so the key is in the table (its array part or a node of its hash part) and
+        // the write only stores (no new key, no resize, no write barrier for nil): nothing can
+        // raise. An entry an axiom set to nil is nil already and is left so. The stack is
+        // restored on every path.
+        unsafe {
+            let top = ffi::lua_gettop(state);
+            if ffi::lua_checkstack(state, 2) == 0 {
+                return Err(mlua::Error::StackError);
+            }
+            raw.push(table)?;
+            for i in (keep + 1..=len).rev() {
+                let i = i as ffi::lua_Integer;
+                ffi::lua_rawgeti(state, -1, i);
+                let held = ffi::lua_type(state, -1) != ffi::LUA_TNIL;
+                ffi::lua_settop(state, -2);
+                if held {
+                    ffi::lua_pushnil(state);
+                    ffi::lua_rawseti(state, -2, i);
+                }
+            }
+            ffi::lua_settop(state, top);
+            Ok(())
+        }
+    })
 }
 
 /// Writes `values` at `1..=n` of `list`, a table made with room for at least `n` elements in
