@@ -185,8 +185,33 @@ pub struct Machine {
     state: State,
     /// The arguments of the action being tried (reused from one action to the next).
     args: Vec<Term>,
+    /// The lists [`Machine::attempt_witnesses`] fills, kept for the next batch.
+    batch: Batch,
     spare: Spare,
 }
+
+/// A batch of witnesses whose leading action's `Poss` is tried in one host call: the next
+/// witnesses found, the bindings they are matched in, one witness's bindings, and every
+/// witness's action arguments one after the other.
+#[derive(Default)]
+struct Batch {
+    peeked: Vec<(u32, crate::term::Tuple)>,
+    base: Bindings,
+    witness: Bindings,
+    args: Vec<Term>,
+}
+
+/// The most witnesses tried in one batch: a batch stops at the first that is possible, so the
+/// witnesses read past it are read again later.
+const BATCH: usize = 16;
+
+/// The witnesses of the first batch after a choice point is backtracked into; each batch
+/// that finds none possible doubles the next one, up to [`BATCH`].
+const FIRST_BATCH: usize = 4;
+
+/// The most arguments an action may have for its witnesses to be tried in a batch (the
+/// host's loop is written out for each count up to this).
+const BATCH_ARITY: usize = 3;
 
 fn env_of(bindings: &Bindings) -> Env {
     Rc::from(bindings.as_slice())
@@ -224,6 +249,7 @@ impl Machine {
             },
             state: State::Fresh,
             args: Vec::new(),
+            batch: Batch::default(),
             spare: Vec::new(),
         }
     }
@@ -367,8 +393,13 @@ impl Machine {
                     // action, tried here; a witness whose action is not possible is followed
                     // by the next one at once, without the frames and the frame variables
                     // that running `then` would make and drop.
+                    // Batches of witnesses grow as they fail: few are read past the one
+                    // that is possible, and few host calls are made for a long run of ones
+                    // that are not.
+                    let mut size = FIRST_BATCH;
                     while solver.next(self.ctx(host))? {
-                        if !self.attempt(action, solver.bindings(), host)? {
+                        if !self.attempt_witnesses(action, solver, size, host)? {
+                            size = (2 * size).min(BATCH);
                             continue;
                         }
                         let cont = choice.cont.clone();
@@ -442,13 +473,104 @@ impl Machine {
         if !host.possible(&self.world, *action, &self.args, self.node)? {
             return Ok(false);
         }
+        self.perform(*action);
+        Ok(true)
+    }
+
+    /// Performs `action` with the arguments in `self.args`: the child node of the current one.
+    fn perform(&mut self, action: crate::ast::ActionId) {
         let mut tree = self.world.tree.borrow_mut();
-        self.node = tree.child(self.node, *action, &self.args);
+        self.node = tree.child(self.node, action, &self.args);
         if tree.depth(self.node) > self.longest.depth(&tree) {
             self.longest.node = self.node;
             self.longest.lost = false;
         }
-        Ok(true)
+    }
+
+    /// [`Machine::attempt`] of the action statement `stmt` for the witness `solver` has found
+    /// and, while none is possible, for the next ones, as many as one host call can try
+    /// ([`Host::first_possible`]: a Lua host loops over them in Lua, without a call from Rust
+    /// into Lua per witness). The attempts, their counting and their `Poss` calls are those
+    /// of attempting each witness in turn; the batch stops short of `max_steps`, so the
+    /// attempt past it is made alone and raises. True when one is possible: the solver is
+    /// moved on to it and it is performed. False when none is: the solver is at the last one
+    /// tried.
+    fn attempt_witnesses(
+        &mut self,
+        stmt: StmtId,
+        solver: &mut Solver,
+        size: usize,
+        host: &dyn Host,
+    ) -> Result<bool> {
+        let program = self.program.clone();
+        let Stmt::Action { action, args } = program.stmt(stmt) else {
+            return Ok(false);
+        };
+        let room = match self.limits.max_steps {
+            Some(limit) => limit.saturating_sub(self.steps),
+            None => u64::MAX,
+        };
+        if args.len() > BATCH_ARITY || room < 2 {
+            return self.attempt(stmt, solver.bindings(), host);
+        }
+        let max = (size.min(BATCH) - 1).min(usize::try_from(room - 1).unwrap_or(usize::MAX));
+        let mut batch = std::mem::take(&mut self.batch);
+        let peeked = solver.peek_atom(self.ctx(host), max, &mut batch.base, &mut batch.peeked);
+        match peeked {
+            Ok(true) if !batch.peeked.is_empty() => {}
+            Ok(_) => {
+                self.batch = batch;
+                return self.attempt(stmt, solver.bindings(), host);
+            }
+            Err(e) => {
+                self.batch = batch;
+                return Err(e);
+            }
+        }
+        batch.args.clear();
+        batch
+            .args
+            .extend(args.iter().map(|a| resolve(*a, solver.bindings())));
+        batch.witness.clear();
+        batch.witness.extend_from_slice(&batch.base);
+        for (_, tuple) in &batch.peeked {
+            solver.witness_bindings(&batch.base, tuple, self.ctx(host), &mut batch.witness);
+            let witness = &batch.witness;
+            batch.args.extend(args.iter().map(|a| resolve(*a, witness)));
+        }
+        let count = 1 + batch.peeked.len();
+        let arity = args.len();
+        let found =
+            host.first_possible(&self.world, *action, (&batch.args, arity, count), self.node);
+        let found = match found {
+            Ok(found) => found,
+            Err(e) => {
+                self.batch = batch;
+                return Err(e);
+            }
+        };
+        self.steps += found.map_or(count, |i| i + 1) as u64;
+        let outcome = match found {
+            Some(i) => {
+                if i > 0 {
+                    let (slot, tuple) = &batch.peeked[i - 1];
+                    solver.move_to(*slot, tuple, self.ctx(host));
+                }
+                self.args.clear();
+                self.args
+                    .extend_from_slice(&batch.args[i * arity..(i + 1) * arity]);
+                self.perform(*action);
+                true
+            }
+            None => {
+                if let Some((slot, tuple)) = batch.peeked.last() {
+                    solver.move_to(*slot, tuple, self.ctx(host));
+                }
+                false
+            }
+        };
+        self.batch = batch;
+        Ok(outcome)
     }
 
     /// Runs one statement; the continuation after it is `self.cont`. False when it fails.

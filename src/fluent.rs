@@ -620,6 +620,37 @@ impl FluentStore {
         Ok(None)
     }
 
+    /// The first `max` tuples after slot `after` that `accept` takes, with their slots, in
+    /// the fluent's value at `node`, into `out` (after what it holds): [`FluentStore::scan`]
+    /// repeated, each from the last one found, with one seek.
+    #[allow(clippy::too_many_arguments)]
+    pub fn scan_into(
+        &self,
+        world: &World,
+        host: &dyn Host,
+        (fluent, node): (FluentId, NodeId),
+        after: u32,
+        max: usize,
+        mut accept: impl FnMut(&[Term]) -> bool,
+        out: &mut Vec<(u32, Tuple)>,
+    ) -> Result<()> {
+        self.seek(world, host, fluent, node)?;
+        let cursor = self.cursors[fluent as usize]
+            .try_borrow()
+            .map_err(|_| busy())?;
+        let mut slot = cursor.slots[after as usize].next;
+        let mut found = 0;
+        while slot != SENTINEL && found < max {
+            let entry = &cursor.slots[slot as usize];
+            if accept(&entry.tuple) {
+                out.push((slot, entry.tuple.clone()));
+                found += 1;
+            }
+            slot = entry.next;
+        }
+        Ok(())
+    }
+
     /// The tuples of the fluent's value at `node` that `accept` takes, in order.
     pub fn tuples_where(
         &self,

@@ -168,6 +168,89 @@ impl Solver {
         }
     }
 
+    /// For a solver of a single atom that has found a witness: the next witnesses, up to
+    /// `max`, as [`Solver::next`] would find them (their tuples and slots, in order), without
+    /// moving on to them; `base` is left holding the bindings the atom is matched in. False
+    /// (and nothing found) for any other formula. The atom's value is read where the witness
+    /// was found, so no axiom runs (its cursor is there or comes back over known edits).
+    pub fn peek_atom(
+        &self,
+        ctx: Ctx<'_>,
+        max: usize,
+        base: &mut Bindings,
+        out: &mut Vec<(u32, Tuple)>,
+    ) -> Result<bool> {
+        out.clear();
+        let ([choice], None, State::Running) = (self.choices.as_slice(), &self.goals, &self.state)
+        else {
+            return Ok(false);
+        };
+        let Alternative::Atom { formula, after } = choice.alternative else {
+            return Ok(false);
+        };
+        let Formula::Atom { fluent, args } = ctx.program.formula(formula) else {
+            return Ok(false);
+        };
+        if formula != self.formula {
+            return Ok(false);
+        }
+        base.clear();
+        base.extend_from_slice(&self.bindings);
+        for &(slot, old) in self.trail[choice.trail_len..].iter().rev() {
+            base[slot as usize] = old;
+        }
+        let base = &*base;
+        ctx.world.fluents.scan_into(
+            ctx.world,
+            ctx.host,
+            (*fluent, self.node),
+            after,
+            max,
+            |tuple| matches(args, base, tuple),
+            out,
+        )?;
+        Ok(true)
+    }
+
+    /// The bindings of a witness [`Solver::peek_atom`] found, in `out`, which holds `base`
+    /// or the bindings of another such witness: the atom's variables unbound in `base` are
+    /// bound to `tuple`.
+    pub fn witness_bindings(
+        &self,
+        base: &Bindings,
+        tuple: &[Term],
+        ctx: Ctx<'_>,
+        out: &mut Bindings,
+    ) {
+        if let Formula::Atom { args, .. } = ctx.program.formula(self.formula) {
+            for (i, arg) in args.iter().enumerate() {
+                if let Operand::Var(slot) = *arg {
+                    if base[slot as usize].is_none() {
+                        out[slot as usize] = Some(tuple[i]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Moves a single atom's solver on to a witness [`Solver::peek_atom`] found (`slot`,
+    /// `tuple`): its bindings become that witness's, and `next` goes on after it.
+    pub fn move_to(&mut self, slot: u32, tuple: &[Term], ctx: Ctx<'_>) {
+        let Some(choice) = self.choices.last_mut() else {
+            return;
+        };
+        let Alternative::Atom { formula, .. } = choice.alternative else {
+            return;
+        };
+        choice.alternative = Alternative::Atom {
+            formula,
+            after: slot,
+        };
+        let trail_len = choice.trail_len;
+        self.undo_to(trail_len);
+        self.bind_match(formula, tuple, ctx);
+    }
+
     fn bind(&mut self, slot: Slot, term: Term) {
         self.trail.push((slot, self.bindings[slot as usize]));
         self.bindings[slot as usize] = Some(term);

@@ -92,6 +92,7 @@ pub struct Shared {
 /// The Lua helpers through which axioms are called (`api.lua`), fetched once.
 pub struct Helpers {
     pub message_of: Function,
+    pub first_possible: Function,
     pub unchanged: Function,
     pub snapshot: Function,
     pub ours_prefix: Function,
@@ -109,6 +110,7 @@ impl Shared {
         let get = |name: &str| -> Result<Function> { table.raw_get(name).map_err(host_error) };
         let helpers = Rc::new(Helpers {
             message_of: get("message_of")?,
+            first_possible: get("first_possible")?,
             unchanged: get("unchanged")?,
             snapshot: get("snapshot")?,
             ours_prefix: get("ours_prefix")?,
@@ -148,10 +150,18 @@ impl Drop for Running {
     }
 }
 
+/// The values the list of [`Host::first_possible`] has room for: the mark and 16 witnesses
+/// of 3 arguments (eval.rs's batches are at most that).
+const BATCH_ROOM: usize = 1 + 16 * 3;
+
 pub struct LuaHost {
     lua: WeakLua,
     axioms: Table,
     message_of: Function,
+    first_possible: Function,
+    /// The list [`Host::first_possible`] hands its witnesses' arguments over in, made on
+    /// first use with room for [`BATCH_ROOM`] values (so that filling it allocates nothing).
+    batch_list: RefCell<Option<Table>>,
     env: Rc<Table>,
     /// A search's host (`Do`, `solutions`): its env is the default of helpers called by its
     /// axioms, and its situation tables are recognized. A helper's host (`holds`,
@@ -250,6 +260,8 @@ impl LuaHost {
             lua: lua.weak(),
             axioms,
             message_of: helpers.message_of.clone(),
+            first_possible: helpers.first_possible.clone(),
+            batch_list: RefCell::new(None),
             env: Rc::new(env),
             search,
             shared,
@@ -334,21 +346,7 @@ impl LuaHost {
                     ffi::lua_remove(state, -2);
                     let mut uncached = uncached.iter();
                     for term in args {
-                        match *term {
-                            Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
-                            Term::Int(i) => ffi::lua_pushinteger(state, i),
-                            Term::Num(x) => ffi::lua_pushnumber(state, x),
-                            Term::Str(id) => {
-                                let index = id.0 as usize;
-                                match self.cache_of(index).borrow().get(index) {
-                                    Some(Some(s)) => raw.push(s)?,
-                                    _ => match uncached.next() {
-                                        Some(s) => raw.push(s)?,
-                                        None => ffi::lua_pushnil(state), // cannot happen
-                                    },
-                                }
-                            }
-                        }
+                        self.push_term(raw, *term, &mut uncached)?;
                     }
                     if let Some(prev) = prev {
                         raw.push_value(prev)?;
@@ -367,17 +365,7 @@ impl LuaHost {
                 }
                 let status = ffi::lua_pcall(state, n_args as c_int, 1, 0);
                 let outcome = if status != ffi::LUA_OK {
-                    // The error value, as `tostring` gives it (a string as it is).
-                    if ffi::lua_type(state, -1) != ffi::LUA_TSTRING
-                        && raw.push(&self.message_of).is_ok()
-                    {
-                        // lua_insert, not lua_rotate: on Lua 5.1 and LuaJIT mlua-sys makes
-                        // lua_rotate of a luaL_checkstack, which can raise (when the stack
-                        // cannot grow) outside any pcall.
-                        ffi::lua_insert(state, -2);
-                        ffi::lua_pcall(state, 1, 1, 0);
-                    }
-                    Err(string_at(state, -1))
+                    Err(self.error_message(raw))
                 } else if matches!(want, Want::Truth) {
                     Ok(Got::Truth(ffi::lua_toboolean(state, -1) != 0))
                 } else {
@@ -401,6 +389,66 @@ impl LuaHost {
                 message,
             }),
         }
+    }
+
+    /// The error value on top of the stack as `tostring` gives it (a string as it is),
+    /// replacing it there; the stack has a free slot.
+    ///
+    /// # Safety
+    /// Called inside `exec_raw_lua`, right after a failed `lua_pcall`.
+    unsafe fn error_message(&self, raw: &mlua::state::RawLua) -> String {
+        let state = raw.state();
+        if ffi::lua_type(state, -1) != ffi::LUA_TSTRING && raw.push(&self.message_of).is_ok() {
+            // lua_insert, not lua_rotate: on Lua 5.1 and LuaJIT mlua-sys makes lua_rotate of
+            // a luaL_checkstack, which can raise (when the stack cannot grow) outside any
+            // pcall.
+            ffi::lua_insert(state, -2);
+            ffi::lua_pcall(state, 1, 1, 0);
+        }
+        string_at(state, -1)
+    }
+
+    /// Pushes `term`, a string one from the caches or else the next of `uncached` (the
+    /// strings [`LuaHost::strings_of`] made).
+    ///
+    /// # Safety
+    /// Called inside `exec_raw_lua` with a free stack slot; pushes an existing value or a
+    /// number, boolean or nil, which allocates nothing.
+    unsafe fn push_term(
+        &self,
+        raw: &mlua::state::RawLua,
+        term: Term,
+        uncached: &mut std::slice::Iter<'_, mlua::LuaString>,
+    ) -> mlua::Result<()> {
+        let state = raw.state();
+        match term {
+            Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
+            Term::Int(i) => ffi::lua_pushinteger(state, i),
+            Term::Num(x) => ffi::lua_pushnumber(state, x),
+            Term::Str(id) => {
+                let index = id.0 as usize;
+                match self.cache_of(index).borrow().get(index) {
+                    Some(Some(s)) => raw.push(s)?,
+                    _ => match uncached.next() {
+                        Some(s) => raw.push(s)?,
+                        None => ffi::lua_pushnil(state), // cannot happen
+                    },
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The list [`Host::first_possible`] fills, made on first use.
+    fn batch_list(&self, lua: &Lua) -> Result<Table> {
+        if let Some(list) = self.batch_list.borrow().as_ref() {
+            return Ok(list.clone());
+        }
+        let list = lua
+            .create_table_with_capacity(BATCH_ROOM, 0)
+            .map_err(host_error)?;
+        *self.batch_list.borrow_mut() = Some(list.clone());
+        Ok(list)
     }
 
     fn show_args(world: &World, args: &[Term]) -> String {
@@ -445,6 +493,106 @@ impl Host for LuaHost {
         match self.call(world, call, origin)? {
             Got::Truth(possible) => Ok(possible),
             Got::Value(value) => Ok(!matches!(value, Value::Nil | Value::Boolean(false))),
+        }
+    }
+
+    /// The witnesses' `Poss` calls in one `lua_pcall` of the `first_possible` helper of
+    /// api.lua, which calls `Poss` for each in turn from Lua: the calls `possible` would make,
+    /// with the same arguments, situation table and axiom mark, without a call from Rust into
+    /// Lua (the C API's entry into the VM) per witness.
+    fn first_possible(
+        &self,
+        world: &World,
+        action: ActionId,
+        (args, arity, count): (&[Term], usize, usize),
+        node: NodeId,
+    ) -> Result<Option<usize>> {
+        if arity > 3 || 1 + args.len() > BATCH_ROOM {
+            for i in 0..count {
+                if self.possible(world, action, &args[i * arity..(i + 1) * arity], node)? {
+                    return Ok(Some(i));
+                }
+            }
+            return Ok(None);
+        }
+        let decl = &world.domain.actions[action as usize];
+        let sees_s = world.domain.sees(decl.poss, arity + 1);
+        let lua = self.lua()?;
+        let uncached = self.strings_of(&lua, world, args)?;
+        let list = self.batch_list(&lua)?;
+        let guard = self.begin_call(&lua, world, sees_s.then_some(node))?;
+        let outcome = lua.exec_raw_lua(|raw| {
+            // SAFETY: as in `call`: every push is of an existing value, a number, a boolean
+            // or nil, with room made first, so nothing raises before lua_pcall. The list was
+            // made with room for BATCH_ROOM values in its array part, so lua_rawseti at
+            // 2..=1 + args.len() only stores (no allocation, no metamethod: raw). The borrows
+            // of the caches end before Lua runs. The stack is restored to `top` on every path.
+            unsafe {
+                let state = raw.state();
+                let top = ffi::lua_gettop(state);
+                if ffi::lua_checkstack(state, 8) == 0 {
+                    return Err(mlua::Error::StackError);
+                }
+                let pushed = (|| -> mlua::Result<()> {
+                    raw.push(&self.first_possible)?;
+                    raw.push(&self.axioms)?;
+                    ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(decl.poss));
+                    ffi::lua_remove(state, -2);
+                    raw.push(&list)?;
+                    let mut uncached = uncached.iter();
+                    for (k, term) in args.iter().enumerate() {
+                        self.push_term(raw, *term, &mut uncached)?;
+                        ffi::lua_rawseti(state, -2, (k + 2) as ffi::lua_Integer);
+                    }
+                    ffi::lua_pushinteger(state, count as ffi::lua_Integer);
+                    ffi::lua_pushinteger(state, arity as ffi::lua_Integer);
+                    match guard.sit.and_then(|i| self.sits.borrow().get(i).map(|_| i)) {
+                        Some(i) => raw.push(&self.sits.borrow()[i].table)?,
+                        None => ffi::lua_pushnil(state),
+                    }
+                    Ok(())
+                })();
+                if let Err(e) = pushed {
+                    ffi::lua_settop(state, top);
+                    return Err(e);
+                }
+                let status = ffi::lua_pcall(state, 5, 1, 0);
+                let outcome = if status != ffi::LUA_OK {
+                    let message = self.error_message(raw);
+                    // Which witness raised: the helper's mark in the list.
+                    let which = match raw.push(&list) {
+                        Ok(()) => {
+                            ffi::lua_rawgeti(state, -1, 1);
+                            ffi::lua_tointeger(state, -1)
+                        }
+                        Err(_) => 0,
+                    };
+                    Err((which, message))
+                } else {
+                    Ok(ffi::lua_tointeger(state, -1))
+                };
+                ffi::lua_settop(state, top);
+                Ok(outcome)
+            }
+        });
+        drop(guard);
+        match outcome.map_err(host_error)? {
+            Ok(found) => Ok(usize::try_from(found)
+                .ok()
+                .filter(|&i| (1..=count).contains(&i))
+                .map(|i| i - 1)),
+            Err((which, message)) => {
+                let i = usize::try_from(which).unwrap_or(1).clamp(1, count.max(1)) - 1;
+                let args = &args[i * arity..(i + 1) * arity];
+                Err(Error::Axiom {
+                    origin: format!(
+                        "{}.Poss({})",
+                        Self::name(world, decl.name),
+                        Self::show_args(world, args)
+                    ),
+                    message,
+                })
+            }
         }
     }
 

@@ -26,6 +26,25 @@ pub trait Host {
         args: &[Term],
         node: NodeId,
     ) -> Result<bool>;
+    /// `A.Poss(args..., s)` for each of `count` argument lists (`args`, `arity` terms each,
+    /// one after the other) in turn, in the situation `node`, until one is truthy: its index,
+    /// or `None` when none is. The calls are exactly those of [`Host::possible`] for each list
+    /// up to that one; an error is that call's. A host may make them without returning to
+    /// Rust in between.
+    fn first_possible(
+        &self,
+        world: &World,
+        action: ActionId,
+        (args, arity, count): (&[Term], usize, usize),
+        node: NodeId,
+    ) -> Result<Option<usize>> {
+        for i in 0..count {
+            if self.possible(world, action, &args[i * arity..(i + 1) * arity], node)? {
+                return Ok(Some(i));
+            }
+        }
+        Ok(None)
+    }
     /// The fluent's value in S0, checked for shape (duplicates may remain).
     fn initially(&self, world: &World, fluent: FluentId) -> Result<Vec<Tuple>>;
     /// `F.A(args..., prev, s)` where `s` is `node` (the situation before the action);
