@@ -27,8 +27,8 @@ use crate::world::{Spare, World};
 
 /// The Lua half of the module (`api.lua`): the wrappers that raise the Rust functions'
 /// errors at the caller's position, `Set`, `Retract` and `Member`, and the helpers the Rust
-/// side calls.
-const WRAPPERS: &str = include_str!("api.lua");
+/// side calls; embedded without its comments (`build.rs`).
+const WRAPPERS: &str = include_str!(concat!(env!("OUT_DIR"), "/api.lua"));
 
 pub(crate) fn shared(lua: &Lua) -> Rc<Shared> {
     if let Some(shared) = lua.app_data_ref::<Rc<Shared>>() {

@@ -451,6 +451,16 @@ impl LuaHost {
         Ok(list)
     }
 
+    /// How a `Poss` call is named in its errors: `place.Poss(3,5)`.
+    fn poss_origin(world: &World, action: ActionId, args: &[Term]) -> String {
+        let name = world.domain.actions[action as usize].name;
+        format!(
+            "{}.Poss({})",
+            Self::name(world, name),
+            Self::show_args(world, args)
+        )
+    }
+
     fn show_args(world: &World, args: &[Term]) -> String {
         let interner = world.interner.borrow();
         args.iter()
@@ -473,13 +483,7 @@ impl Host for LuaHost {
         node: NodeId,
     ) -> Result<bool> {
         let decl = &world.domain.actions[action as usize];
-        let origin = || {
-            format!(
-                "{}.Poss({})",
-                Self::name(world, decl.name),
-                Self::show_args(world, args)
-            )
-        };
+        let origin = || Self::poss_origin(world, action, args);
         // A Poss declared without a parameter for s cannot see it: no table is moved.
         let sees_s = world.domain.sees(decl.poss, args.len() + 1);
         let node = sees_s.then_some(node);
@@ -508,12 +512,7 @@ impl Host for LuaHost {
         node: NodeId,
     ) -> Result<Option<usize>> {
         if arity > 3 || 1 + args.len() > BATCH_ROOM {
-            for i in 0..count {
-                if self.possible(world, action, &args[i * arity..(i + 1) * arity], node)? {
-                    return Ok(Some(i));
-                }
-            }
-            return Ok(None);
+            return crate::world::each_possible(self, world, action, (args, arity, count), node);
         }
         let decl = &world.domain.actions[action as usize];
         let sees_s = world.domain.sees(decl.poss, arity + 1);
@@ -583,13 +582,8 @@ impl Host for LuaHost {
                 .map(|i| i - 1)),
             Err((which, message)) => {
                 let i = usize::try_from(which).unwrap_or(1).clamp(1, count.max(1)) - 1;
-                let args = &args[i * arity..(i + 1) * arity];
                 Err(Error::Axiom {
-                    origin: format!(
-                        "{}.Poss({})",
-                        Self::name(world, decl.name),
-                        Self::show_args(world, args)
-                    ),
+                    origin: Self::poss_origin(world, action, &args[i * arity..(i + 1) * arity]),
                     message,
                 })
             }

@@ -38,12 +38,7 @@ pub trait Host {
         (args, arity, count): (&[Term], usize, usize),
         node: NodeId,
     ) -> Result<Option<usize>> {
-        for i in 0..count {
-            if self.possible(world, action, &args[i * arity..(i + 1) * arity], node)? {
-                return Ok(Some(i));
-            }
-        }
-        Ok(None)
+        each_possible(self, world, action, (args, arity, count), node)
     }
     /// The fluent's value in S0, checked for shape (duplicates may remain).
     fn initially(&self, world: &World, fluent: FluentId) -> Result<Vec<Tuple>>;
@@ -71,6 +66,22 @@ pub trait Host {
     /// The tree is about to drop every node from id `len` on: what the host holds for such
     /// a node (a situation table) must stand for one that stays. Runs no Lua code.
     fn forget_from(&self, world: &World, len: NodeId);
+}
+
+/// [`Host::first_possible`] made of one [`Host::possible`] per argument list.
+pub fn each_possible<H: Host + ?Sized>(
+    host: &H,
+    world: &World,
+    action: ActionId,
+    (args, arity, count): (&[Term], usize, usize),
+    node: NodeId,
+) -> Result<Option<usize>> {
+    for i in 0..count {
+        if host.possible(world, action, &args[i * arity..(i + 1) * arity], node)? {
+            return Ok(Some(i));
+        }
+    }
+    Ok(None)
 }
 
 /// What an effect axiom gave ([`Host::effect`]).
