@@ -161,21 +161,14 @@ pub fn move_situation(
 /// ancestor: without a protected call (which cost about 1 100 instructions on LuaJIT, more
 /// than the writes), since writing nil to a key the table holds allocates nothing.
 fn truncate_situation(lua: &Lua, table: &Table, keep: usize, len: usize) -> mlua::Result<()> {
-    lua.exec_raw_lua(|raw| {
+    on_table(lua, table, |raw| {
         let state = raw.state();
-        // SAFETY: room is made for the table and one value (lua_checkstack fails without
-        // raising); pushing the table moves an existing value. lua_rawgeti reads without a
-        // metamethod or an allocation; lua_rawseti writes nil only where the read found a
-        // value, so the key is in the table (its array part or a node of its hash part) and
-        // the write only stores (no new key, no resize, no write barrier for nil): nothing can
-        // raise. An entry an axiom set to nil is nil already and is left so. The stack is
-        // restored on every path.
+        // SAFETY: the table is on top with a free slot above it (`on_table`). lua_rawgeti
+        // reads without a metamethod or an allocation; lua_rawseti writes nil only where the
+        // read found a value, so the key is in the table (its array part or a node of its
+        // hash part) and the write only stores (no new key, no resize, no write barrier for
+        // nil): nothing can raise. An entry an axiom set to nil is nil already and is left so.
         unsafe {
-            let top = ffi::lua_gettop(state);
-            if ffi::lua_checkstack(state, 2) == 0 {
-                return Err(mlua::Error::StackError);
-            }
-            raw.push(table)?;
             for i in (keep + 1..=len).rev() {
                 let i = i as ffi::lua_Integer;
                 ffi::lua_rawgeti(state, -1, i);
@@ -186,8 +179,32 @@ fn truncate_situation(lua: &Lua, table: &Table, keep: usize, len: usize) -> mlua
                     ffi::lua_rawseti(state, -2, i);
                 }
             }
+        }
+        Ok(())
+    })
+}
+
+/// Runs `job` with `table` pushed on top of the current stack and room for one value more
+/// (lua_checkstack fails without raising; pushing the table moves an existing value), then
+/// restores the stack, on every path. For jobs that cannot raise (no allocation, no
+/// metamethod), which so need no protected call.
+fn on_table(
+    lua: &Lua,
+    table: &Table,
+    job: impl FnOnce(&mlua::state::RawLua) -> mlua::Result<()>,
+) -> mlua::Result<()> {
+    lua.exec_raw_lua(|raw| {
+        let state = raw.state();
+        // SAFETY: lua_gettop, lua_checkstack and lua_settop on the current thread's stack,
+        // restored to `top` whatever the job did.
+        unsafe {
+            let top = ffi::lua_gettop(state);
+            if ffi::lua_checkstack(state, 2) == 0 {
+                return Err(mlua::Error::StackError);
+            }
+            let result = raw.push(table).and_then(|()| job(raw));
             ffi::lua_settop(state, top);
-            Ok(())
+            result
         }
     })
 }
@@ -199,29 +216,18 @@ fn truncate_situation(lua: &Lua, table: &Table, keep: usize, len: usize) -> mlua
 /// lowering cache's keeping of a new lowering 52 % of a call that lowers (benches/README.md,
 /// "Where the time goes").
 pub fn fill_list(lua: &Lua, list: &Table, values: &[Value]) -> mlua::Result<()> {
-    lua.exec_raw_lua(|raw| {
-        let state = raw.state();
-        // SAFETY: room is made for the list and one value (lua_checkstack fails without
-        // raising); the pushes are of existing values (a handle's value moved from mlua's
-        // reference thread, or a number, boolean or nil), which allocate nothing, and
-        // lua_rawseti at an index within the list part's room only stores (a write barrier,
-        // no allocation, no metamethod), so nothing can raise; the stack is restored on every
-        // path.
-        unsafe {
-            let top = ffi::lua_gettop(state);
-            if ffi::lua_checkstack(state, 2) == 0 {
-                return Err(mlua::Error::StackError);
+    on_table(lua, list, |raw| {
+        // SAFETY: the list is on top with a free slot above it (`on_table`); the pushes are
+        // of existing values (a handle's value moved from mlua's reference thread, or a
+        // number, boolean or nil), which allocate nothing, and lua_rawseti at an index within
+        // the list part's room only stores (a write barrier, no allocation, no metamethod), so
+        // nothing can raise.
+        for (i, value) in values.iter().enumerate() {
+            unsafe {
+                raw.push(value)?;
+                ffi::lua_rawseti(raw.state(), -2, (i + 1) as ffi::lua_Integer);
             }
-            raw.push(list)?;
-            for (i, value) in values.iter().enumerate() {
-                if let Err(e) = raw.push(value) {
-                    ffi::lua_settop(state, top);
-                    return Err(e);
-                }
-                ffi::lua_rawseti(state, -2, (i + 1) as ffi::lua_Integer);
-            }
-            ffi::lua_settop(state, top);
-            Ok(())
         }
+        Ok(())
     })
 }
