@@ -17,7 +17,7 @@ use crate::error::{Error, Result};
 use crate::formula::{check, Bindings, Ctx, Solver};
 use crate::situation::{NodeId, Tree, ROOT};
 use crate::term::Term;
-use crate::world::{Host, World};
+use crate::world::{Host, World, BATCH, BATCH_ARITY};
 
 /// A frame's variable values, shared by every continuation that runs in it.
 pub type Env = Rc<[Option<Term>]>;
@@ -201,17 +201,10 @@ struct Batch {
     args: Vec<Term>,
 }
 
-/// The most witnesses tried in one batch: a batch stops at the first that is possible, so the
-/// witnesses read past it are read again later.
-const BATCH: usize = 16;
-
 /// The witnesses of the first batch after a choice point is backtracked into; each batch
-/// that finds none possible doubles the next one, up to [`BATCH`].
+/// that finds none possible doubles the next one, up to [`BATCH`] (a batch stops at the
+/// first that is possible, so the witnesses read past it are read again later).
 const FIRST_BATCH: usize = 4;
-
-/// The most arguments an action may have for its witnesses to be tried in a batch (the
-/// host's loop is written out for each count up to this).
-const BATCH_ARITY: usize = 3;
 
 fn env_of(bindings: &Bindings) -> Env {
     Rc::from(bindings.as_slice())
@@ -514,18 +507,33 @@ impl Machine {
             return self.attempt(stmt, solver.bindings(), host);
         }
         let max = (size.min(BATCH) - 1).min(usize::try_from(room - 1).unwrap_or(usize::MAX));
+        // The lists are taken out for the batch (the solver and the host are called while
+        // they are filled) and put back whatever happens.
         let mut batch = std::mem::take(&mut self.batch);
-        let peeked = solver.peek_atom(self.ctx(host), max, &mut batch.base, &mut batch.peeked);
-        match peeked {
-            Ok(true) if !batch.peeked.is_empty() => {}
-            Ok(_) => {
-                self.batch = batch;
-                return self.attempt(stmt, solver.bindings(), host);
-            }
-            Err(e) => {
-                self.batch = batch;
-                return Err(e);
-            }
+        let tried = self.attempt_batch(*action, args, solver, max, &mut batch, host);
+        self.batch = batch;
+        match tried? {
+            Some(possible) => Ok(possible),
+            None => self.attempt(stmt, solver.bindings(), host),
+        }
+    }
+
+    /// The batch of [`Machine::attempt_witnesses`]: the solver's witness and at most `max`
+    /// after it, whose arguments for `action` are `args` resolved in each; `None` (nothing
+    /// asked) when the solver has no witness after its own that it can peek.
+    fn attempt_batch(
+        &mut self,
+        action: crate::ast::ActionId,
+        args: &[crate::ast::Operand],
+        solver: &mut Solver,
+        max: usize,
+        batch: &mut Batch,
+        host: &dyn Host,
+    ) -> Result<Option<bool>> {
+        if !solver.peek_atom(self.ctx(host), max, &mut batch.base, &mut batch.peeked)?
+            || batch.peeked.is_empty()
+        {
+            return Ok(None);
         }
         batch.args.clear();
         batch
@@ -541,36 +549,23 @@ impl Machine {
         let count = 1 + batch.peeked.len();
         let arity = args.len();
         let found =
-            host.first_possible(&self.world, *action, (&batch.args, arity, count), self.node);
-        let found = match found {
-            Ok(found) => found,
-            Err(e) => {
-                self.batch = batch;
-                return Err(e);
-            }
-        };
+            host.first_possible(&self.world, action, (&batch.args, arity, count), self.node)?;
         self.steps += found.map_or(count, |i| i + 1) as u64;
-        let outcome = match found {
-            Some(i) => {
-                if i > 0 {
-                    let (slot, tuple) = &batch.peeked[i - 1];
-                    solver.move_to(*slot, tuple, self.ctx(host));
-                }
-                self.args.clear();
-                self.args
-                    .extend_from_slice(&batch.args[i * arity..(i + 1) * arity]);
-                self.perform(*action);
-                true
+        let Some(i) = found else {
+            if let Some((slot, tuple)) = batch.peeked.last() {
+                solver.move_to(*slot, tuple, self.ctx(host));
             }
-            None => {
-                if let Some((slot, tuple)) = batch.peeked.last() {
-                    solver.move_to(*slot, tuple, self.ctx(host));
-                }
-                false
-            }
+            return Ok(Some(false));
         };
-        self.batch = batch;
-        Ok(outcome)
+        if i > 0 {
+            let (slot, tuple) = &batch.peeked[i - 1];
+            solver.move_to(*slot, tuple, self.ctx(host));
+        }
+        self.args.clear();
+        self.args
+            .extend_from_slice(&batch.args[i * arity..(i + 1) * arity]);
+        self.perform(action);
+        Ok(Some(true))
     }
 
     /// Runs one statement; the continuation after it is `self.cont`. False when it fails.

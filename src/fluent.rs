@@ -142,7 +142,13 @@ impl Cursor {
     }
 
     fn iter(&self) -> impl Iterator<Item = (u32, &Tuple)> + '_ {
-        let mut slot = self.slots[SENTINEL as usize].next;
+        self.iter_after(SENTINEL)
+    }
+
+    /// The tuples after slot `after` (after none for the sentinel), in order, with their
+    /// slots.
+    fn iter_after(&self, after: u32) -> impl Iterator<Item = (u32, &Tuple)> + '_ {
+        let mut slot = self.slots[after as usize].next;
         std::iter::from_fn(move || {
             if slot == SENTINEL {
                 return None;
@@ -587,11 +593,24 @@ impl FluentStore {
         node: NodeId,
         tuple: &[Term],
     ) -> Result<bool> {
+        Ok(self
+            .cursor_at(world, host, fluent, node)?
+            .index
+            .contains_key(tuple))
+    }
+
+    /// The fluent's cursor, moved to `node` ([`FluentStore::seek`]).
+    fn cursor_at(
+        &self,
+        world: &World,
+        host: &dyn Host,
+        fluent: FluentId,
+        node: NodeId,
+    ) -> Result<std::cell::Ref<'_, Cursor>> {
         self.seek(world, host, fluent, node)?;
-        let cursor = self.cursors[fluent as usize]
+        self.cursors[fluent as usize]
             .try_borrow()
-            .map_err(|_| busy())?;
-        Ok(cursor.index.contains_key(tuple))
+            .map_err(|_| busy())
     }
 
     /// The first tuple after slot `after` (or the first of all) that `accept` takes, with
@@ -605,19 +624,11 @@ impl FluentStore {
         after: Option<u32>,
         mut accept: impl FnMut(&[Term]) -> bool,
     ) -> Result<Option<(u32, Tuple)>> {
-        self.seek(world, host, fluent, node)?;
-        let cursor = self.cursors[fluent as usize]
-            .try_borrow()
-            .map_err(|_| busy())?;
-        let mut slot = cursor.slots[after.unwrap_or(SENTINEL) as usize].next;
-        while slot != SENTINEL {
-            let entry = &cursor.slots[slot as usize];
-            if accept(&entry.tuple) {
-                return Ok(Some((slot, entry.tuple.clone())));
-            }
-            slot = entry.next;
-        }
-        Ok(None)
+        Ok(self
+            .cursor_at(world, host, fluent, node)?
+            .iter_after(after.unwrap_or(SENTINEL))
+            .find(|(_, tuple)| accept(tuple))
+            .map(|(slot, tuple)| (slot, tuple.clone())))
     }
 
     /// The first `max` tuples after slot `after` that `accept` takes, with their slots, in
@@ -634,20 +645,14 @@ impl FluentStore {
         mut accept: impl FnMut(&[Term]) -> bool,
         out: &mut Vec<(u32, Tuple)>,
     ) -> Result<()> {
-        self.seek(world, host, fluent, node)?;
-        let cursor = self.cursors[fluent as usize]
-            .try_borrow()
-            .map_err(|_| busy())?;
-        let mut slot = cursor.slots[after as usize].next;
-        let mut found = 0;
-        while slot != SENTINEL && found < max {
-            let entry = &cursor.slots[slot as usize];
-            if accept(&entry.tuple) {
-                out.push((slot, entry.tuple.clone()));
-                found += 1;
-            }
-            slot = entry.next;
-        }
+        let cursor = self.cursor_at(world, host, fluent, node)?;
+        out.extend(
+            cursor
+                .iter_after(after)
+                .filter(|(_, tuple)| accept(tuple))
+                .take(max)
+                .map(|(slot, tuple)| (slot, tuple.clone())),
+        );
         Ok(())
     }
 
@@ -660,11 +665,8 @@ impl FluentStore {
         node: NodeId,
         mut accept: impl FnMut(&[Term]) -> bool,
     ) -> Result<SmallVec<[Tuple; FEW]>> {
-        self.seek(world, host, fluent, node)?;
-        let cursor = self.cursors[fluent as usize]
-            .try_borrow()
-            .map_err(|_| busy())?;
-        Ok(cursor
+        Ok(self
+            .cursor_at(world, host, fluent, node)?
             .iter()
             .filter(|(_, t)| accept(t))
             .map(|(_, t)| t.clone())

@@ -150,15 +150,15 @@ impl Drop for Running {
     }
 }
 
-/// The values the list of [`Host::first_possible`] has room for: the mark and 16 witnesses
-/// of 3 arguments (eval.rs's batches are at most that).
-const BATCH_ROOM: usize = 1 + 16 * 3;
+/// The values the list of [`Host::first_possible`] has room for: the mark and the most
+/// witnesses it is asked about at once, with the most arguments.
+const BATCH_ROOM: usize = 1 + crate::world::BATCH * crate::world::BATCH_ARITY;
 
 pub struct LuaHost {
     lua: WeakLua,
     axioms: Table,
-    message_of: Function,
-    first_possible: Function,
+    /// api.lua's helpers this host calls: `message_of` and `first_possible`.
+    helpers: Rc<Helpers>,
     /// The list [`Host::first_possible`] hands its witnesses' arguments over in, made on
     /// first use with room for [`BATCH_ROOM`] values (so that filling it allocates nothing).
     batch_list: RefCell<Option<Table>>,
@@ -259,8 +259,7 @@ impl LuaHost {
         Ok(LuaHost {
             lua: lua.weak(),
             axioms,
-            message_of: helpers.message_of.clone(),
-            first_possible: helpers.first_possible.clone(),
+            helpers,
             batch_list: RefCell::new(None),
             env: Rc::new(env),
             search,
@@ -339,11 +338,7 @@ impl LuaHost {
                     return Err(mlua::Error::StackError);
                 }
                 let pushed = (|| -> mlua::Result<()> {
-                    // The function, read raw from the axiom table (a raw read costs less
-                    // than fetching and keeping a handle for it).
-                    raw.push(&self.axioms)?;
-                    ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
-                    ffi::lua_remove(state, -2);
+                    self.push_axiom(raw, axiom)?;
                     let mut uncached = uncached.iter();
                     for term in args {
                         self.push_term(raw, *term, &mut uncached)?;
@@ -352,10 +347,7 @@ impl LuaHost {
                         raw.push_value(prev)?;
                     }
                     if let Some(i) = guard.sit {
-                        match self.sits.borrow().get(i) {
-                            Some(sit) => raw.push(&sit.table)?,
-                            None => ffi::lua_pushnil(state),
-                        }
+                        self.push_situation(raw, i)?;
                     }
                     Ok(())
                 })();
@@ -398,7 +390,9 @@ impl LuaHost {
     /// Called inside `exec_raw_lua`, right after a failed `lua_pcall`.
     unsafe fn error_message(&self, raw: &mlua::state::RawLua) -> String {
         let state = raw.state();
-        if ffi::lua_type(state, -1) != ffi::LUA_TSTRING && raw.push(&self.message_of).is_ok() {
+        if ffi::lua_type(state, -1) != ffi::LUA_TSTRING
+            && raw.push(&self.helpers.message_of).is_ok()
+        {
             // lua_insert, not lua_rotate: on Lua 5.1 and LuaJIT mlua-sys makes lua_rotate of
             // a luaL_checkstack, which can raise (when the stack cannot grow) outside any
             // pcall.
@@ -439,16 +433,56 @@ impl LuaHost {
         Ok(())
     }
 
-    /// The list [`Host::first_possible`] fills, made on first use.
-    fn batch_list(&self, lua: &Lua) -> Result<Table> {
-        if let Some(list) = self.batch_list.borrow().as_ref() {
-            return Ok(list.clone());
+    /// Makes the list [`Host::first_possible`] fills, on its first use.
+    fn make_batch_list(&self, lua: &Lua) -> Result<()> {
+        if self.batch_list.borrow().is_none() {
+            let list = lua
+                .create_table_with_capacity(BATCH_ROOM, 0)
+                .map_err(host_error)?;
+            *self.batch_list.borrow_mut() = Some(list);
         }
-        let list = lua
-            .create_table_with_capacity(BATCH_ROOM, 0)
-            .map_err(host_error)?;
-        *self.batch_list.borrow_mut() = Some(list.clone());
-        Ok(list)
+        Ok(())
+    }
+
+    /// Pushes the list [`LuaHost::make_batch_list`] made (nil before).
+    ///
+    /// # Safety
+    /// Called inside `exec_raw_lua` with a free stack slot; pushes an existing value.
+    unsafe fn push_batch_list(&self, raw: &mlua::state::RawLua) -> mlua::Result<()> {
+        match self.batch_list.borrow().as_ref() {
+            Some(list) => raw.push(list),
+            None => {
+                ffi::lua_pushnil(raw.state());
+                Ok(())
+            }
+        }
+    }
+
+    /// Pushes axiom `axiom`, read raw from the axiom table (a raw read costs less than
+    /// fetching and keeping a handle for it).
+    ///
+    /// # Safety
+    /// Called inside `exec_raw_lua` with two free stack slots; pushes an existing value.
+    unsafe fn push_axiom(&self, raw: &mlua::state::RawLua, axiom: AxiomId) -> mlua::Result<()> {
+        let state = raw.state();
+        raw.push(&self.axioms)?;
+        ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(axiom));
+        ffi::lua_remove(state, -2);
+        Ok(())
+    }
+
+    /// Pushes the pooled situation table at `index` (nil if there is none).
+    ///
+    /// # Safety
+    /// Called inside `exec_raw_lua` with a free stack slot; pushes an existing value.
+    unsafe fn push_situation(&self, raw: &mlua::state::RawLua, index: usize) -> mlua::Result<()> {
+        match self.sits.borrow().get(index) {
+            Some(sit) => raw.push(&sit.table),
+            None => {
+                ffi::lua_pushnil(raw.state());
+                Ok(())
+            }
+        }
     }
 
     /// How a `Poss` call is named in its errors: `place.Poss(3,5)`.
@@ -511,14 +545,14 @@ impl Host for LuaHost {
         (args, arity, count): (&[Term], usize, usize),
         node: NodeId,
     ) -> Result<Option<usize>> {
-        if arity > 3 || 1 + args.len() > BATCH_ROOM {
+        if arity > crate::world::BATCH_ARITY || 1 + args.len() > BATCH_ROOM {
             return crate::world::each_possible(self, world, action, (args, arity, count), node);
         }
         let decl = &world.domain.actions[action as usize];
         let sees_s = world.domain.sees(decl.poss, arity + 1);
         let lua = self.lua()?;
         let uncached = self.strings_of(&lua, world, args)?;
-        let list = self.batch_list(&lua)?;
+        self.make_batch_list(&lua)?;
         let guard = self.begin_call(&lua, world, sees_s.then_some(node))?;
         let outcome = lua.exec_raw_lua(|raw| {
             // SAFETY: as in `call`: every push is of an existing value, a number, a boolean
@@ -533,11 +567,9 @@ impl Host for LuaHost {
                     return Err(mlua::Error::StackError);
                 }
                 let pushed = (|| -> mlua::Result<()> {
-                    raw.push(&self.first_possible)?;
-                    raw.push(&self.axioms)?;
-                    ffi::lua_rawgeti(state, -1, ffi::lua_Integer::from(decl.poss));
-                    ffi::lua_remove(state, -2);
-                    raw.push(&list)?;
+                    raw.push(&self.helpers.first_possible)?;
+                    self.push_axiom(raw, decl.poss)?;
+                    self.push_batch_list(raw)?;
                     let mut uncached = uncached.iter();
                     for (k, term) in args.iter().enumerate() {
                         self.push_term(raw, *term, &mut uncached)?;
@@ -545,8 +577,8 @@ impl Host for LuaHost {
                     }
                     ffi::lua_pushinteger(state, count as ffi::lua_Integer);
                     ffi::lua_pushinteger(state, arity as ffi::lua_Integer);
-                    match guard.sit.and_then(|i| self.sits.borrow().get(i).map(|_| i)) {
-                        Some(i) => raw.push(&self.sits.borrow()[i].table)?,
+                    match guard.sit {
+                        Some(i) => self.push_situation(raw, i)?,
                         None => ffi::lua_pushnil(state),
                     }
                     Ok(())
@@ -559,7 +591,7 @@ impl Host for LuaHost {
                 let outcome = if status != ffi::LUA_OK {
                     let message = self.error_message(raw);
                     // Which witness raised: the helper's mark in the list.
-                    let which = match raw.push(&list) {
+                    let which = match self.push_batch_list(raw) {
                         Ok(()) => {
                             ffi::lua_rawgeti(state, -1, 1);
                             ffi::lua_tointeger(state, -1)
