@@ -16,6 +16,9 @@
 //! lowering, a state marked as inside an axiom). An iterator whose step ran out of memory
 //! must give nil when called again (SPEC §15 rule 28).
 //!
+//! A case with a call that allocates more than [`HEAVY_BYTES`] without a limit is counted
+//! and not swept (at most one case in 20 may be).
+//!
 //! The number of cases is `GOLOG_MEMORY_CASES` (default 300). Not run under the embedded
 //! LuaJIT, which crashes under mlua's memory limit on its own (docs/luajit-memory-limit.md).
 
@@ -131,6 +134,8 @@ struct Coverage {
     cases: Cell<u64>,
     /// Cases skipped because the reference ran out of host stack without a limit.
     inconclusive: Cell<u64>,
+    /// Cases not swept because a call allocated more than [`HEAVY_BYTES`] without a limit.
+    heavy: Cell<u64>,
     /// Limited calls per backend (reference, native): that gave the unlimited outcome, that
     /// ran out of memory, and that could not start.
     same: [Cell<u64>; 2],
@@ -263,6 +268,10 @@ fn check_case(
         }
     }
     drop(fresh);
+    if expected.iter().any(|e| e.allocated > HEAVY_BYTES) {
+        bump(&coverage.heavy);
+        return Ok(());
+    }
 
     // Each call in turn: the smallest margin it succeeds within (bisected to 64 bytes), then
     // margins drawn evenly below that, every attempt checked.
@@ -322,6 +331,12 @@ fn check_case(
 /// How many margins each call gets below the smallest that suffices.
 const DRAWN_MARGINS: usize = 8;
 
+/// A case with a call that allocates more than this without a limit is not swept: each of
+/// the some 30 limited attempts of its sweep runs the whole call again. One such case (the
+/// reference's `Do` allocating 552 MB in a search of 158 steps) took 78 s of a CI run alone.
+/// They are counted, and must stay a small share of the cases.
+const HEAVY_BYTES: usize = 32 << 20;
+
 #[test]
 fn both_backends_survive_memory_running_out_anywhere() {
     let config = Config {
@@ -353,9 +368,15 @@ fn both_backends_survive_memory_running_out_anywhere() {
             "{backend}: the margins missed one side: {same} same, {oom} out of memory"
         );
     }
+    let (cases, heavy) = (coverage.cases.get(), coverage.heavy.get());
     println!(
-        "differential_memory: {} cases, {} skipped (the reference ran out of host stack)",
-        coverage.cases.get(),
-        coverage.inconclusive.get()
+        "differential_memory: {cases} cases, {} skipped (the reference ran out of host stack), \
+         {heavy} not swept (a call allocated more than {} MiB)",
+        coverage.inconclusive.get(),
+        HEAVY_BYTES >> 20
+    );
+    assert!(
+        heavy * 20 <= cases,
+        "differential_memory: {heavy} of {cases} cases were too heavy to sweep"
     );
 }
