@@ -14,7 +14,7 @@ use std::rc::Rc;
 
 use crate::ast::{Program, Stmt, StmtId};
 use crate::error::{Error, Result};
-use crate::formula::{check, Bindings, Ctx, Solver};
+use crate::formula::{check, Bindings, Ctx, Solver, Source};
 use crate::situation::{NodeId, Tree, ROOT};
 use crate::term::Term;
 use crate::world::{Host, World, BATCH, BATCH_ARITY};
@@ -191,14 +191,24 @@ pub struct Machine {
 }
 
 /// A batch of witnesses whose leading action's `Poss` is tried in one host call: the next
-/// witnesses found, the bindings they are matched in, one witness's bindings, and every
-/// witness's action arguments one after the other.
+/// witnesses found, the bindings they are matched in, where the action's arguments come
+/// from, and every witness's action arguments one after the other.
 #[derive(Default)]
 struct Batch {
     peeked: Vec<(u32, crate::term::Tuple)>,
     base: Bindings,
-    witness: Bindings,
+    sources: Vec<Source>,
     args: Vec<Term>,
+}
+
+/// What attempting a leading action for a solver's next witnesses found.
+enum Tried {
+    /// The last one attempted is possible (and performed).
+    Possible,
+    /// None of those attempted is.
+    NonePossible,
+    /// The solver has no witness left.
+    NoWitness,
 }
 
 /// The witnesses of the first batch after a choice point is backtracked into; each batch
@@ -390,21 +400,23 @@ impl Machine {
                     // that is possible, and few host calls are made for a long run of ones
                     // that are not.
                     let mut size = FIRST_BATCH;
-                    while solver.next(self.ctx(host))? {
-                        if !self.attempt_witnesses(action, solver, size, host)? {
-                            size = (2 * size).min(BATCH);
-                            continue;
-                        }
-                        let cont = choice.cont.clone();
-                        self.cont = match seq {
-                            Some(seq) => {
-                                let env = env_of(solver.bindings());
-                                cons(&mut self.spare, Item::SeqFrom(seq, 1, env), cont)
+                    loop {
+                        match self.attempt_witnesses(action, solver, size, host)? {
+                            Tried::NoWitness => break,
+                            Tried::NonePossible => size = (2 * size).min(BATCH),
+                            Tried::Possible => {
+                                let cont = choice.cont.clone();
+                                self.cont = match seq {
+                                    Some(seq) => {
+                                        let env = env_of(solver.bindings());
+                                        cons(&mut self.spare, Item::SeqFrom(seq, 1, env), cont)
+                                    }
+                                    None => cont,
+                                };
+                                self.choices.push(choice);
+                                return Ok(true);
                             }
-                            None => cont,
-                        };
-                        self.choices.push(choice);
-                        return Ok(true);
+                        }
                     }
                 }
                 Alternative::Iterate => {
@@ -480,47 +492,54 @@ impl Machine {
         }
     }
 
-    /// [`Machine::attempt`] of the action statement `stmt` for the witness `solver` has found
-    /// and, while none is possible, for the next ones, as many as one host call can try
-    /// ([`Host::first_possible`]: a Lua host loops over them in Lua, without a call from Rust
-    /// into Lua per witness). The attempts, their counting and their `Poss` calls are those
-    /// of attempting each witness in turn; the batch stops short of `max_steps`, so the
-    /// attempt past it is made alone and raises. True when one is possible: the solver is
-    /// moved on to it and it is performed. False when none is: the solver is at the last one
-    /// tried.
+    /// [`Machine::attempt`] of the action statement `stmt` for the next witnesses of
+    /// `solver`, as many as one host call can try ([`Host::first_possible`]: a Lua host loops
+    /// over them in Lua, without a call from Rust into Lua per witness), up to `size`, or
+    /// else for its next witness alone. The attempts, their counting and their `Poss` calls
+    /// are those of attempting each witness in turn, stopping at the first possible; a batch
+    /// stops short of `max_steps`, so the attempt past it is made alone and raises. When one
+    /// is possible, the solver is moved on to it and it is performed; when none is, the
+    /// solver is at the last one tried.
     fn attempt_witnesses(
         &mut self,
         stmt: StmtId,
         solver: &mut Solver,
         size: usize,
         host: &dyn Host,
-    ) -> Result<bool> {
+    ) -> Result<Tried> {
         let program = self.program.clone();
         let Stmt::Action { action, args } = program.stmt(stmt) else {
-            return Ok(false);
+            return Ok(Tried::NoWitness);
         };
         let room = match self.limits.max_steps {
             Some(limit) => limit.saturating_sub(self.steps),
             None => u64::MAX,
         };
-        if args.len() > BATCH_ARITY || room < 2 {
-            return self.attempt(stmt, solver.bindings(), host);
+        if args.len() <= BATCH_ARITY && room >= 2 {
+            let max = size
+                .min(BATCH)
+                .min(usize::try_from(room).unwrap_or(usize::MAX));
+            // The lists are taken out for the batch (the solver and the host are called while
+            // they are filled) and put back whatever happens.
+            let mut batch = std::mem::take(&mut self.batch);
+            let tried = self.attempt_batch(*action, args, solver, max, &mut batch, host);
+            self.batch = batch;
+            if let Some(tried) = tried? {
+                return Ok(tried);
+            }
         }
-        let max = (size.min(BATCH) - 1).min(usize::try_from(room - 1).unwrap_or(usize::MAX));
-        // The lists are taken out for the batch (the solver and the host are called while
-        // they are filled) and put back whatever happens.
-        let mut batch = std::mem::take(&mut self.batch);
-        let tried = self.attempt_batch(*action, args, solver, max, &mut batch, host);
-        self.batch = batch;
-        match tried? {
-            Some(possible) => Ok(possible),
-            None => self.attempt(stmt, solver.bindings(), host),
+        if !solver.next(self.ctx(host))? {
+            return Ok(Tried::NoWitness);
         }
+        Ok(match self.attempt(stmt, solver.bindings(), host)? {
+            true => Tried::Possible,
+            false => Tried::NonePossible,
+        })
     }
 
-    /// The batch of [`Machine::attempt_witnesses`]: the solver's witness and at most `max`
-    /// after it, whose arguments for `action` are `args` resolved in each; `None` (nothing
-    /// asked) when the solver has no witness after its own that it can peek.
+    /// The batch of [`Machine::attempt_witnesses`]: the solver's next witnesses, at most
+    /// `max`, whose arguments for `action` are `args` resolved in each; `None` (nothing
+    /// asked) when the solver cannot be peeked at (not a single atom).
     fn attempt_batch(
         &mut self,
         action: crate::ast::ActionId,
@@ -529,24 +548,24 @@ impl Machine {
         max: usize,
         batch: &mut Batch,
         host: &dyn Host,
-    ) -> Result<Option<bool>> {
-        if !solver.peek_atom(self.ctx(host), max, &mut batch.base, &mut batch.peeked)?
-            || batch.peeked.is_empty()
-        {
+    ) -> Result<Option<Tried>> {
+        if !solver.peek_atom(self.ctx(host), max, &mut batch.base, &mut batch.peeked)? {
             return Ok(None);
         }
-        batch.args.clear();
-        batch
-            .args
-            .extend(args.iter().map(|a| resolve(*a, solver.bindings())));
-        batch.witness.clear();
-        batch.witness.extend_from_slice(&batch.base);
-        for (_, tuple) in &batch.peeked {
-            solver.witness_bindings(&batch.base, tuple, self.ctx(host), &mut batch.witness);
-            let witness = &batch.witness;
-            batch.args.extend(args.iter().map(|a| resolve(*a, witness)));
+        if batch.peeked.is_empty() {
+            return Ok(Some(Tried::NoWitness));
         }
-        let count = 1 + batch.peeked.len();
+        solver.witness_sources(self.ctx(host), &batch.base, args, &mut batch.sources);
+        batch.args.clear();
+        for (_, tuple) in &batch.peeked {
+            batch
+                .args
+                .extend(batch.sources.iter().map(|source| match *source {
+                    Source::Term(term) => term,
+                    Source::Tuple(i) => tuple[i],
+                }));
+        }
+        let count = batch.peeked.len();
         let arity = args.len();
         let found =
             host.first_possible(&self.world, action, (&batch.args, arity, count), self.node)?;
@@ -555,17 +574,15 @@ impl Machine {
             if let Some((slot, tuple)) = batch.peeked.last() {
                 solver.move_to(*slot, tuple, self.ctx(host));
             }
-            return Ok(Some(false));
+            return Ok(Some(Tried::NonePossible));
         };
-        if i > 0 {
-            let (slot, tuple) = &batch.peeked[i - 1];
-            solver.move_to(*slot, tuple, self.ctx(host));
-        }
+        let (slot, tuple) = &batch.peeked[i];
+        solver.move_to(*slot, tuple, self.ctx(host));
         self.args.clear();
         self.args
             .extend_from_slice(&batch.args[i * arity..(i + 1) * arity]);
         self.perform(action);
-        Ok(Some(true))
+        Ok(Some(Tried::Possible))
     }
 
     /// Runs one statement; the continuation after it is `self.cont`. False when it fails.
@@ -706,6 +723,20 @@ impl Machine {
                 }
                 Stmt::Pi { vars, test, rest } => {
                     let mut solver = self.solver(*test, &env, vars);
+                    if leading_action(&program, *rest).is_some() {
+                        // Its first witnesses too are tried in a batch: the choice point is
+                        // pushed before any is found, and failing here resumes it at once
+                        // (`backtrack`), which finds them and attempts the action for each.
+                        let cont = self.cont.clone();
+                        self.push_choice(
+                            cont,
+                            Alternative::Witnesses {
+                                solver: solver.into_kept(),
+                                then: *rest,
+                            },
+                        );
+                        return Ok(false);
+                    }
                     if !solver.next(self.ctx(host))? {
                         return Ok(false);
                     }

@@ -631,16 +631,16 @@ impl FluentStore {
             .map(|(slot, tuple)| (slot, tuple.clone())))
     }
 
-    /// The first `max` tuples after slot `after` that `accept` takes, with their slots, in
-    /// the fluent's value at `node`, into `out` (after what it holds): [`FluentStore::scan`]
-    /// repeated, each from the last one found, with one seek.
+    /// The first `max` tuples after slot `after` (or from the first of all) that `accept`
+    /// takes, with their slots, in the fluent's value at `node`, into `out` (after what it
+    /// holds): [`FluentStore::scan`] repeated, each from the last one found, with one seek.
     #[allow(clippy::too_many_arguments)]
     pub fn scan_into(
         &self,
         world: &World,
         host: &dyn Host,
         (fluent, node): (FluentId, NodeId),
-        after: u32,
+        after: Option<u32>,
         max: usize,
         mut accept: impl FnMut(&[Term]) -> bool,
         out: &mut Vec<(u32, Tuple)>,
@@ -648,7 +648,7 @@ impl FluentStore {
         let cursor = self.cursor_at(world, host, fluent, node)?;
         out.extend(
             cursor
-                .iter_after(after)
+                .iter_after(after.unwrap_or(SENTINEL))
                 .filter(|(_, tuple)| accept(tuple))
                 .take(max)
                 .map(|(slot, tuple)| (slot, tuple.clone())),

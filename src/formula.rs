@@ -30,6 +30,16 @@ pub struct Ctx<'a> {
 /// Values of a frame's variables; `None` is unbound.
 pub type Bindings = Vec<Option<Term>>;
 
+/// Where an action argument takes its value in a witness of an atom
+/// ([`Solver::witness_sources`]).
+#[derive(Clone, Copy)]
+pub enum Source {
+    /// This term, whatever the witness.
+    Term(Term),
+    /// The witness tuple's term at this index.
+    Tuple(usize),
+}
+
 enum Goal {
     /// Enumerate the formula's witnesses.
     Solve(FormulaId),
@@ -168,11 +178,14 @@ impl Solver {
         }
     }
 
-    /// For a solver of a single atom that has found a witness: the next witnesses, up to
+    /// For a solver of a single atom with a variable to bind: its next witnesses, up to
     /// `max`, as [`Solver::next`] would find them (their tuples and slots, in order), without
-    /// moving on to them; `base` is left holding the bindings the atom is matched in. False
-    /// (and nothing found) for any other formula. The atom's value is read where the witness
-    /// was found, so no axiom runs (its cursor is there or comes back over known edits).
+    /// moving on to them: those after the last witness it found, or from the first while it
+    /// is fresh (none when it is exhausted). `base` is left holding the bindings the atom is
+    /// matched in. False (and nothing found) for any other solver. Past the first witness,
+    /// the atom's value is read where that one was found, so no axiom runs (its cursor is
+    /// there or comes back over known edits); a fresh solver's read may compute it, as its
+    /// `next` would.
     pub fn peek_atom(
         &self,
         ctx: Ctx<'_>,
@@ -181,24 +194,35 @@ impl Solver {
         out: &mut Vec<(u32, Tuple)>,
     ) -> Result<bool> {
         out.clear();
-        let ([choice], None, State::Running) = (self.choices.as_slice(), &self.goals, &self.state)
-        else {
+        let Formula::Atom { fluent, args } = ctx.program.formula(self.formula) else {
             return Ok(false);
         };
-        let Alternative::Atom { formula, after } = choice.alternative else {
-            return Ok(false);
+        let after = match (&self.state, self.choices.as_slice(), &self.goals) {
+            (State::Exhausted, _, _) => return Ok(true),
+            (State::Fresh, [], None) => {
+                if ground(args, &self.bindings).is_some() {
+                    return Ok(false);
+                }
+                base.clear();
+                base.extend_from_slice(&self.bindings);
+                None
+            }
+            (State::Running, [choice], None) => {
+                let Alternative::Atom { formula, after } = choice.alternative else {
+                    return Ok(false);
+                };
+                if formula != self.formula {
+                    return Ok(false);
+                }
+                base.clear();
+                base.extend_from_slice(&self.bindings);
+                for &(slot, old) in self.trail[choice.trail_len..].iter().rev() {
+                    base[slot as usize] = old;
+                }
+                Some(after)
+            }
+            _ => return Ok(false),
         };
-        let Formula::Atom { fluent, args } = ctx.program.formula(formula) else {
-            return Ok(false);
-        };
-        if formula != self.formula {
-            return Ok(false);
-        }
-        base.clear();
-        base.extend_from_slice(&self.bindings);
-        for &(slot, old) in self.trail[choice.trail_len..].iter().rev() {
-            base[slot as usize] = old;
-        }
         let base = &*base;
         ctx.world.fluents.scan_into(
             ctx.world,
@@ -212,30 +236,54 @@ impl Solver {
         Ok(true)
     }
 
-    /// The bindings of a witness [`Solver::peek_atom`] found, in `out`, which holds `base`
-    /// or the bindings of another such witness: the atom's variables unbound in `base` are
-    /// bound to `tuple`.
-    pub fn witness_bindings(
+    /// Where each of `operands` takes its value in a witness [`Solver::peek_atom`] found
+    /// (matched in `base`), into `out`: a constant or a variable `base` binds is that term, a
+    /// variable the atom binds is the tuple's term at its first place in the atom. As
+    /// resolving them in that witness's bindings would give (an unbound variable left
+    /// unbound is `false`, as [`crate::eval`]'s `resolve` makes it).
+    pub fn witness_sources(
         &self,
-        base: &Bindings,
-        tuple: &[Term],
         ctx: Ctx<'_>,
-        out: &mut Bindings,
+        base: &Bindings,
+        operands: &[Operand],
+        out: &mut Vec<Source>,
     ) {
-        if let Formula::Atom { args, .. } = ctx.program.formula(self.formula) {
-            for (i, arg) in args.iter().enumerate() {
-                if let Operand::Var(slot) = *arg {
-                    if base[slot as usize].is_none() {
-                        out[slot as usize] = Some(tuple[i]);
-                    }
-                }
+        out.clear();
+        let atom_args: &[Operand] = match ctx.program.formula(self.formula) {
+            Formula::Atom { args, .. } => args,
+            _ => &[],
+        };
+        out.extend(operands.iter().map(|operand| {
+            match *operand {
+                Operand::Const(term) => Source::Term(term),
+                Operand::Var(slot) => match base[slot as usize] {
+                    Some(term) => Source::Term(term),
+                    None => atom_args
+                        .iter()
+                        .position(|a| matches!(a, Operand::Var(s) if *s == slot))
+                        .map_or(Source::Term(Term::Bool(false)), Source::Tuple),
+                },
             }
-        }
+        }));
     }
 
     /// Moves a single atom's solver on to a witness [`Solver::peek_atom`] found (`slot`,
     /// `tuple`): its bindings become that witness's, and `next` goes on after it.
     pub fn move_to(&mut self, slot: u32, tuple: &[Term], ctx: Ctx<'_>) {
+        if self.state == State::Fresh {
+            // As `enumerate_atom` would have found it first.
+            self.state = State::Running;
+            self.choices.push(Choice {
+                alternative: Alternative::Atom {
+                    formula: self.formula,
+                    after: slot,
+                },
+                goals: None,
+                trail_len: self.trail.len(),
+            });
+            self.bind_match(self.formula, tuple, ctx);
+            return;
+        }
         let Some(choice) = self.choices.last_mut() else {
             return;
         };
