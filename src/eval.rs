@@ -190,14 +190,16 @@ pub struct Machine {
     spare: Spare,
 }
 
-/// A batch of witnesses whose leading action's `Poss` is tried in one host call: the next
-/// witnesses found, the bindings they are matched in, where the action's arguments come
-/// from, and every witness's action arguments one after the other.
+/// A batch of witnesses whose leading action's `Poss` is tried in one host call: the
+/// bindings they are matched in, where the action's arguments come from, the witnesses
+/// found, and every witness's action arguments one after the other.
 #[derive(Default)]
 struct Batch {
-    peeked: Vec<(u32, crate::term::Tuple)>,
     base: Bindings,
     sources: Vec<Source>,
+    /// The witnesses' tuple slots, and their tuples one after the other.
+    slots: Vec<u32>,
+    tuples: Vec<Term>,
     args: Vec<Term>,
 }
 
@@ -549,38 +551,54 @@ impl Machine {
         batch: &mut Batch,
         host: &dyn Host,
     ) -> Result<Option<Tried>> {
-        if !solver.peek_atom(self.ctx(host), max, &mut batch.base, &mut batch.peeked)? {
+        let ctx = self.ctx(host);
+        let Some(from) = solver.peek_from(ctx, &mut batch.base) else {
             return Ok(None);
-        }
-        if batch.peeked.is_empty() {
+        };
+        solver.witness_sources(ctx, &batch.base, args, &mut batch.sources);
+        let Batch {
+            base,
+            sources,
+            slots,
+            tuples,
+            args: batch_args,
+        } = batch;
+        slots.clear();
+        tuples.clear();
+        batch_args.clear();
+        let count = solver.peek_atom(ctx, (from, base), max, |slot, tuple| {
+            slots.push(slot);
+            // Term by term: a tuple has a few, and a slice copy is a call to memcpy.
+            for term in tuple {
+                tuples.push(*term);
+            }
+            for source in sources.iter() {
+                batch_args.push(match *source {
+                    Source::Term(term) => term,
+                    Source::Tuple(i) => tuple.get(i).copied().unwrap_or(Term::Bool(false)),
+                });
+            }
+        })?;
+        if count == 0 {
             return Ok(Some(Tried::NoWitness));
         }
-        solver.witness_sources(self.ctx(host), &batch.base, args, &mut batch.sources);
-        batch.args.clear();
-        for (_, tuple) in &batch.peeked {
-            batch
-                .args
-                .extend(batch.sources.iter().map(|source| match *source {
-                    Source::Term(term) => term,
-                    Source::Tuple(i) => tuple[i],
-                }));
-        }
-        let count = batch.peeked.len();
         let arity = args.len();
+        let width = tuples.len() / count;
         let found =
-            host.first_possible(&self.world, action, (&batch.args, arity, count), self.node)?;
+            host.first_possible(&self.world, action, (batch_args, arity, count), self.node)?;
         self.steps += found.map_or(count, |i| i + 1) as u64;
-        let Some(i) = found else {
-            if let Some((slot, tuple)) = batch.peeked.last() {
-                solver.move_to(*slot, tuple, self.ctx(host));
-            }
+        let i = found.unwrap_or(count - 1);
+        solver.move_to(
+            slots[i],
+            &tuples[i * width..(i + 1) * width],
+            self.ctx(host),
+        );
+        if found.is_none() {
             return Ok(Some(Tried::NonePossible));
-        };
-        let (slot, tuple) = &batch.peeked[i];
-        solver.move_to(*slot, tuple, self.ctx(host));
+        }
         self.args.clear();
         self.args
-            .extend_from_slice(&batch.args[i * arity..(i + 1) * arity]);
+            .extend_from_slice(&batch_args[i * arity..(i + 1) * arity]);
         self.perform(action);
         Ok(Some(Tried::Possible))
     }

@@ -47,7 +47,13 @@ struct Cursor {
     node: Option<NodeId>,
     slots: Vec<Slot>,
     index: AHashMap<Tuple, u32>,
+    /// The slots of the tuples by their first term, in the value's order, made when first
+    /// asked for ([`Cursor::by_first`]) and dropped at any change of the value.
+    by_first: std::cell::OnceCell<AHashMap<Term, Vec<u32>>>,
 }
+
+/// Values of fewer tuples than this are scanned for a first term without an index.
+const INDEXED_FROM: usize = 8;
 
 /// How an action changed a fluent's value: these slots were removed (in this order), then
 /// these tuples appended. Boxed slices, exactly as long as their contents: a long execution
@@ -82,12 +88,14 @@ impl Cursor {
                 slots
             },
             index: AHashMap::with_hasher(hash_state()),
+            by_first: std::cell::OnceCell::new(),
         }
     }
 
     /// Makes this cursor a new one (no value computed; the sentinel only), keeping its room.
     fn reset(&mut self) {
         self.node = None;
+        self.by_first.take();
         self.slots.truncate(1);
         self.slots[SENTINEL as usize].prev = SENTINEL;
         self.slots[SENTINEL as usize].next = SENTINEL;
@@ -95,12 +103,14 @@ impl Cursor {
     }
 
     fn unlink(&mut self, slot: u32) {
+        self.by_first.take();
         let Slot { prev, next, .. } = self.slots[slot as usize];
         self.slots[prev as usize].next = next;
         self.slots[next as usize].prev = prev;
     }
 
     fn relink(&mut self, slot: u32) {
+        self.by_first.take();
         let Slot { prev, next, .. } = self.slots[slot as usize];
         self.slots[prev as usize].next = slot;
         self.slots[next as usize].prev = slot;
@@ -139,6 +149,21 @@ impl Cursor {
             self.relink(*slot);
             self.index.insert(tuple.clone(), *slot);
         }
+    }
+
+    /// The slots of the tuples whose first term is `first`, in the value's order (an index
+    /// made on first use).
+    fn by_first(&self, first: Term) -> &[u32] {
+        let index = self.by_first.get_or_init(|| {
+            let mut index: AHashMap<Term, Vec<u32>> = AHashMap::with_hasher(hash_state());
+            for (slot, tuple) in self.iter() {
+                if let Some(term) = tuple.first() {
+                    index.entry(*term).or_default().push(slot);
+                }
+            }
+            index
+        });
+        index.get(&first).map_or(&[], Vec::as_slice)
     }
 
     fn iter(&self) -> impl Iterator<Item = (u32, &Tuple)> + '_ {
@@ -614,28 +639,47 @@ impl FluentStore {
     }
 
     /// The first tuple after slot `after` (or the first of all) that `accept` takes, with
-    /// its slot, in the fluent's value at `node`.
+    /// its slot, in the fluent's value at `node`. `first`: the first term every tuple
+    /// `accept` takes has, when known; for a fluent no action changes, whose value then has
+    /// a fixed order of increasing slots, the tuples with it are found by an index (the
+    /// search of a rigid relation such as `nextRow(r, r1)` for its `r`).
+    #[allow(clippy::too_many_arguments)]
     pub fn scan(
         &self,
         world: &World,
         host: &dyn Host,
         fluent: FluentId,
         node: NodeId,
-        after: Option<u32>,
+        (after, first): (Option<u32>, Option<Term>),
         mut accept: impl FnMut(&[Term]) -> bool,
     ) -> Result<Option<(u32, Tuple)>> {
-        Ok(self
-            .cursor_at(world, host, fluent, node)?
-            .iter_after(after.unwrap_or(SENTINEL))
+        let cursor = self.cursor_at(world, host, fluent, node)?;
+        let after = after.unwrap_or(SENTINEL);
+        if let Some(first) = first {
+            if !world.domain.fluents[fluent as usize].changed && cursor.index.len() >= INDEXED_FROM
+            {
+                let slots = cursor.by_first(first);
+                // Slots increase along a value that was only ever appended to.
+                let from = slots.partition_point(|&slot| slot <= after);
+                return Ok(slots[from..].iter().find_map(|&slot| {
+                    let tuple = &cursor.slots[slot as usize].tuple;
+                    accept(tuple).then(|| (slot, tuple.clone()))
+                }));
+            }
+        }
+        let found = cursor
+            .iter_after(after)
             .find(|(_, tuple)| accept(tuple))
-            .map(|(slot, tuple)| (slot, tuple.clone())))
+            .map(|(slot, tuple)| (slot, tuple.clone()));
+        Ok(found)
     }
 
-    /// The first `max` tuples after slot `after` (or from the first of all) that `accept`
-    /// takes, with their slots, in the fluent's value at `node`, into `out` (after what it
-    /// holds): [`FluentStore::scan`] repeated, each from the last one found, with one seek.
+    /// Hands the first `max` tuples after slot `after` (or from the first of all) that
+    /// `accept` takes, with their slots, in the fluent's value at `node`, to `visit`:
+    /// [`FluentStore::scan`] repeated, each from the last one found, with one seek and no
+    /// tuple handle made. How many it handed over.
     #[allow(clippy::too_many_arguments)]
-    pub fn scan_into(
+    pub fn scan_each(
         &self,
         world: &World,
         host: &dyn Host,
@@ -643,17 +687,20 @@ impl FluentStore {
         after: Option<u32>,
         max: usize,
         mut accept: impl FnMut(&[Term]) -> bool,
-        out: &mut Vec<(u32, Tuple)>,
-    ) -> Result<()> {
+        mut visit: impl FnMut(u32, &[Term]),
+    ) -> Result<usize> {
         let cursor = self.cursor_at(world, host, fluent, node)?;
-        out.extend(
-            cursor
-                .iter_after(after.unwrap_or(SENTINEL))
-                .filter(|(_, tuple)| accept(tuple))
-                .take(max)
-                .map(|(slot, tuple)| (slot, tuple.clone())),
-        );
-        Ok(())
+        let mut count = 0;
+        for (slot, tuple) in cursor.iter_after(after.unwrap_or(SENTINEL)) {
+            if count == max {
+                break;
+            }
+            if accept(tuple) {
+                visit(slot, tuple);
+                count += 1;
+            }
+        }
+        Ok(count)
     }
 
     /// The tuples of the fluent's value at `node` that `accept` takes, in order.

@@ -30,6 +30,15 @@ pub struct Ctx<'a> {
 /// Values of a frame's variables; `None` is unbound.
 pub type Bindings = Vec<Option<Term>>;
 
+/// Where a single atom's solver finds its next witnesses ([`Solver::peek_from`]).
+#[derive(Clone, Copy)]
+pub enum PeekFrom {
+    /// After this tuple slot (from the first for `None`).
+    After(Option<u32>),
+    /// It has none left.
+    Exhausted,
+}
+
 /// Where an action argument takes its value in a witness of an atom
 /// ([`Solver::witness_sources`]).
 #[derive(Clone, Copy)]
@@ -178,62 +187,82 @@ impl Solver {
         }
     }
 
-    /// For a solver of a single atom with a variable to bind: its next witnesses, up to
-    /// `max`, as [`Solver::next`] would find them (their tuples and slots, in order), without
-    /// moving on to them: those after the last witness it found, or from the first while it
-    /// is fresh (none when it is exhausted). `base` is left holding the bindings the atom is
-    /// matched in. False (and nothing found) for any other solver. Past the first witness,
-    /// the atom's value is read where that one was found, so no axiom runs (its cursor is
-    /// there or comes back over known edits); a fresh solver's read may compute it, as its
-    /// `next` would.
-    pub fn peek_atom(
-        &self,
-        ctx: Ctx<'_>,
-        max: usize,
-        base: &mut Bindings,
-        out: &mut Vec<(u32, Tuple)>,
-    ) -> Result<bool> {
-        out.clear();
-        let Formula::Atom { fluent, args } = ctx.program.formula(self.formula) else {
-            return Ok(false);
+    /// Where a solver of a single atom with a variable to bind finds its next witnesses
+    /// ([`Solver::peek_atom`]), with `base` made to hold the bindings they are matched in;
+    /// `None` (and `base` unchanged) for any other solver.
+    pub fn peek_from(&self, ctx: Ctx<'_>, base: &mut Bindings) -> Option<PeekFrom> {
+        let Formula::Atom { args, .. } = ctx.program.formula(self.formula) else {
+            return None;
         };
-        let after = match (&self.state, self.choices.as_slice(), &self.goals) {
-            (State::Exhausted, _, _) => return Ok(true),
+        match (&self.state, self.choices.as_slice(), &self.goals) {
+            (State::Exhausted, _, _) => Some(PeekFrom::Exhausted),
             (State::Fresh, [], None) => {
                 if ground(args, &self.bindings).is_some() {
-                    return Ok(false);
+                    return None;
                 }
                 base.clear();
                 base.extend_from_slice(&self.bindings);
-                None
+                Some(PeekFrom::After(None))
             }
             (State::Running, [choice], None) => {
                 let Alternative::Atom { formula, after } = choice.alternative else {
-                    return Ok(false);
+                    return None;
                 };
                 if formula != self.formula {
-                    return Ok(false);
+                    return None;
                 }
                 base.clear();
                 base.extend_from_slice(&self.bindings);
                 for &(slot, old) in self.trail[choice.trail_len..].iter().rev() {
                     base[slot as usize] = old;
                 }
-                Some(after)
+                Some(PeekFrom::After(Some(after)))
             }
-            _ => return Ok(false),
+            _ => None,
+        }
+    }
+
+    /// For a solver [`Solver::peek_from`] gave `from` and `base`: hands its next witnesses,
+    /// up to `max`, as [`Solver::next`] would find them (their slots and tuples, in order),
+    /// to `visit`, without moving on to them: those after the last witness it found, or
+    /// from the first while it is fresh (none when it is exhausted). How many it handed
+    /// over. Past the first witness, the atom's value is read where that one was found, so
+    /// no axiom runs (its cursor is there or comes back over known edits); a fresh solver's
+    /// read may compute it, as its `next` would.
+    pub fn peek_atom(
+        &self,
+        ctx: Ctx<'_>,
+        (from, base): (PeekFrom, &Bindings),
+        max: usize,
+        visit: impl FnMut(u32, &[Term]),
+    ) -> Result<usize> {
+        let (PeekFrom::After(after), Formula::Atom { fluent, args }) =
+            (from, ctx.program.formula(self.formula))
+        else {
+            return Ok(0);
         };
-        let base = &*base;
-        ctx.world.fluents.scan_into(
+        let at = (*fluent, self.node);
+        if binds_each_place(args, base) {
+            // Every tuple matches: the atom's places are distinct unbound variables.
+            return ctx.world.fluents.scan_each(
+                ctx.world,
+                ctx.host,
+                at,
+                after,
+                max,
+                |_| true,
+                visit,
+            );
+        }
+        ctx.world.fluents.scan_each(
             ctx.world,
             ctx.host,
-            (*fluent, self.node),
+            at,
             after,
             max,
             |tuple| matches(args, base, tuple),
-            out,
-        )?;
-        Ok(true)
+            visit,
+        )
     }
 
     /// Where each of `operands` takes its value in a witness [`Solver::peek_atom`] found
@@ -398,11 +427,15 @@ impl Solver {
             return Ok(None);
         };
         let bindings = &self.bindings;
-        ctx.world
-            .fluents
-            .scan(ctx.world, ctx.host, *fluent, self.node, after, |tuple| {
-                matches(args, bindings, tuple)
-            })
+        let first = args.first().and_then(|a| value(*a, bindings));
+        ctx.world.fluents.scan(
+            ctx.world,
+            ctx.host,
+            *fluent,
+            self.node,
+            (after, first),
+            |tuple| matches(args, bindings, tuple),
+        )
     }
 
     /// Binds the atom's variables that are unbound to the terms of `tuple`.
@@ -538,6 +571,20 @@ fn matches(args: &[Operand], bindings: &Bindings, tuple: &[Term]) -> bool {
         }
     }
     true
+}
+
+/// Whether every place of an atom is a variable unbound in `bindings`, none twice: then every
+/// tuple matches it.
+fn binds_each_place(args: &[Operand], bindings: &Bindings) -> bool {
+    args.iter().enumerate().all(|(i, arg)| match *arg {
+        Operand::Var(slot) => {
+            bindings[slot as usize].is_none()
+                && !args[..i]
+                    .iter()
+                    .any(|a| matches!(a, Operand::Var(s) if *s == slot))
+        }
+        Operand::Const(_) => false,
+    })
 }
 
 /// Whether the formula holds (has a witness) with these bindings; binds nothing outside.
