@@ -47,9 +47,12 @@ struct Cursor {
     node: Option<NodeId>,
     slots: Vec<Slot>,
     index: AHashMap<Tuple, u32>,
-    /// The slots of the tuples by their first term, in the value's order, made when first
-    /// asked for ([`Cursor::by_first`]) and dropped at any change of the value.
-    by_first: std::cell::OnceCell<AHashMap<Term, Vec<u32>>>,
+    /// For a value no action changes, of [`INDEXED_FROM`] tuples or more, made with it
+    /// ([`Cursor::index_first_terms`]); empty otherwise: the slot of the first tuple with
+    /// each first term (keyed by that term alone), and for each slot the next slot whose
+    /// tuple has the same first term (the sentinel for none).
+    first_heads: AHashMap<Tuple, u32>,
+    first_next: Vec<u32>,
 }
 
 /// Values of fewer tuples than this are scanned for a first term without an index.
@@ -88,14 +91,16 @@ impl Cursor {
                 slots
             },
             index: AHashMap::with_hasher(hash_state()),
-            by_first: std::cell::OnceCell::new(),
+            first_heads: AHashMap::with_hasher(hash_state()),
+            first_next: Vec::new(),
         }
     }
 
     /// Makes this cursor a new one (no value computed; the sentinel only), keeping its room.
     fn reset(&mut self) {
         self.node = None;
-        self.by_first.take();
+        self.first_heads.clear();
+        self.first_next.clear();
         self.slots.truncate(1);
         self.slots[SENTINEL as usize].prev = SENTINEL;
         self.slots[SENTINEL as usize].next = SENTINEL;
@@ -103,14 +108,14 @@ impl Cursor {
     }
 
     fn unlink(&mut self, slot: u32) {
-        self.by_first.take();
+        debug_assert!(self.first_next.is_empty(), "an indexed value changed");
         let Slot { prev, next, .. } = self.slots[slot as usize];
         self.slots[prev as usize].next = next;
         self.slots[next as usize].prev = prev;
     }
 
     fn relink(&mut self, slot: u32) {
-        self.by_first.take();
+        debug_assert!(self.first_next.is_empty(), "an indexed value changed");
         let Slot { prev, next, .. } = self.slots[slot as usize];
         self.slots[prev as usize].next = slot;
         self.slots[next as usize].prev = slot;
@@ -151,19 +156,57 @@ impl Cursor {
         }
     }
 
-    /// The slots of the tuples whose first term is `first`, in the value's order (an index
-    /// made on first use).
-    fn by_first(&self, first: Term) -> &[u32] {
-        let index = self.by_first.get_or_init(|| {
-            let mut index: AHashMap<Term, Vec<u32>> = AHashMap::with_hasher(hash_state());
-            for (slot, tuple) in self.iter() {
-                if let Some(term) = tuple.first() {
-                    index.entry(*term).or_default().push(slot);
+    /// Makes the index of first terms (`first_heads`, `first_next`) of the value, which no
+    /// action changes: walked from its last tuple back, each tuple goes before the ones after
+    /// it with its first term.
+    fn index_first_terms(&mut self) {
+        self.first_heads.clear();
+        self.first_next.clear();
+        self.first_next.resize(self.slots.len(), SENTINEL);
+        let mut slot = self.slots[SENTINEL as usize].prev;
+        while slot != SENTINEL {
+            let entry = &self.slots[slot as usize];
+            let prev = entry.prev;
+            if let Some(first) = entry.tuple.first() {
+                let key = std::slice::from_ref(first);
+                match self.first_heads.get_mut(key) {
+                    Some(head) => {
+                        self.first_next[slot as usize] = *head;
+                        *head = slot;
+                    }
+                    None => {
+                        self.first_heads.insert(Rc::from(key), slot);
+                    }
                 }
             }
-            index
-        });
-        index.get(&first).map_or(&[], Vec::as_slice)
+            slot = prev;
+        }
+    }
+
+    /// The tuples after slot `after` whose first term is `first`, in the value's order, with
+    /// their slots; `None` when the value has no index of first terms.
+    fn with_first(&self, first: Term, after: u32) -> Option<impl Iterator<Item = (u32, &Tuple)>> {
+        if self.first_next.is_empty() {
+            return None;
+        }
+        let mut slot = self
+            .first_heads
+            .get(std::slice::from_ref(&first))
+            .copied()
+            .unwrap_or(SENTINEL);
+        Some(std::iter::from_fn(move || {
+            // Slots increase along a value that was only ever appended to: those up to
+            // `after` come before it.
+            while slot != SENTINEL && slot <= after {
+                slot = self.first_next[slot as usize];
+            }
+            if slot == SENTINEL {
+                return None;
+            }
+            let found = (slot, &self.slots[slot as usize].tuple);
+            slot = self.first_next[slot as usize];
+            Some(found)
+        }))
     }
 
     fn iter(&self) -> impl Iterator<Item = (u32, &Tuple)> + '_ {
@@ -440,6 +483,11 @@ impl FluentStore {
                         cursor.append(tuple);
                     }
                     cursor.node = Some(crate::situation::ROOT);
+                    if !world.domain.fluents[fluent as usize].changed
+                        && cursor.index.len() >= INDEXED_FROM
+                    {
+                        cursor.index_first_terms();
+                    }
                 }
                 continue;
             };
@@ -640,9 +688,9 @@ impl FluentStore {
 
     /// The first tuple after slot `after` (or the first of all) that `accept` takes, with
     /// its slot, in the fluent's value at `node`. `first`: the first term every tuple
-    /// `accept` takes has, when known; for a fluent no action changes, whose value then has
-    /// a fixed order of increasing slots, the tuples with it are found by an index (the
-    /// search of a rigid relation such as `nextRow(r, r1)` for its `r`).
+    /// `accept` takes has, when known; for a fluent no action changes, the tuples with it
+    /// are found by an index ([`Cursor::index_first_terms`]: the search of a rigid relation
+    /// such as `nextRow(r, r1)` for its `r`).
     #[allow(clippy::too_many_arguments)]
     pub fn scan(
         &self,
@@ -655,17 +703,12 @@ impl FluentStore {
     ) -> Result<Option<(u32, Tuple)>> {
         let cursor = self.cursor_at(world, host, fluent, node)?;
         let after = after.unwrap_or(SENTINEL);
-        if let Some(first) = first {
-            if !world.domain.fluents[fluent as usize].changed && cursor.index.len() >= INDEXED_FROM
-            {
-                let slots = cursor.by_first(first);
-                // Slots increase along a value that was only ever appended to.
-                let from = slots.partition_point(|&slot| slot <= after);
-                return Ok(slots[from..].iter().find_map(|&slot| {
-                    let tuple = &cursor.slots[slot as usize].tuple;
-                    accept(tuple).then(|| (slot, tuple.clone()))
-                }));
-            }
+        if let Some(tuples) = first.and_then(|first| cursor.with_first(first, after)) {
+            let found = tuples
+                .filter(|(_, tuple)| accept(tuple))
+                .map(|(slot, tuple)| (slot, tuple.clone()))
+                .next();
+            return Ok(found);
         }
         let found = cursor
             .iter_after(after)
