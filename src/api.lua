@@ -221,9 +221,9 @@ end
 -- An error a Poss raises at level 2 names its caller's position: the call from Rust had
 -- none, and the reference calls Poss through pcall, which has none. So the loop Poss is
 -- called from must have no line information: a copy of it loaded from bytecode stripped of
--- it (Lua 5.4 and LuaJIT), checked here to give no position; where that cannot be made
--- (Lua 5.1's string.dump keeps lines; a host that loads no bytecode), the pcall loop, which
--- costs more per call.
+-- it, checked here to give no position; where that cannot be made (Lua 5.1's string.dump
+-- keeps lines; LuaJIT 2.1.0-beta3 names line 0 of a stripped function; a host that loads no
+-- bytecode), the pcall loop, which costs more per call (LuaJIT compiles it).
 local function without_lines(f)
   local dump = string and string.dump
   local loader = loadstring or load

@@ -15,8 +15,6 @@ use crate::fluent::FluentStore;
 use crate::situation::{NodeId, Tree};
 use crate::term::{Interner, Term, Tuple};
 
-/// The calls into the domain's Lua code. Implemented by the API layer; everything here
-/// sees only terms, tuples and node ids.
 /// The most argument lists [`Host::first_possible`] is asked about at once.
 pub const BATCH: usize = 16;
 
@@ -24,6 +22,8 @@ pub const BATCH: usize = 16;
 /// is written out for each count up to this).
 pub const BATCH_ARITY: usize = 3;
 
+/// The calls into the domain's Lua code. Implemented by the API layer; everything here
+/// sees only terms, tuples and node ids.
 pub trait Host {
     /// `A.Poss(args..., s)` in the situation `node`: whether the result is truthy.
     fn possible(

@@ -201,7 +201,7 @@ checks[#checks + 1] = {"lua",
 
 -- max_steps = k below 37: raised at go's (k + 1)-th reach, after Poss was asked for 1..k
 -- (k on both sides of every batch boundary a backend might have).
-for _, k in ipairs({1, 2, 4, 5, 6, 12, 13, 14, 28, 29, 30, 36}) do
+for _, k in ipairs({1, 2, 4, 5, 6, 12, 13, 14, 15, 16, 17, 28, 29, 30, 31, 32, 33, 36}) do
   checks[#checks + 1] = {"lua", desc = "max_steps = " .. k .. ": Poss asked for 1.." .. k,
     run = function(golog)
       local ok, message
