@@ -403,11 +403,13 @@ impl LuaHost {
     }
 
     /// Pushes `term`, a string one from the caches or else the next of `uncached` (the
-    /// strings [`LuaHost::strings_of`] made).
+    /// strings [`LuaHost::strings_of`] made). Inline, so that an argument that is not a
+    /// string (a batch hands over some ten per call) costs the push alone.
     ///
     /// # Safety
     /// Called inside `exec_raw_lua` with a free stack slot; pushes an existing value or a
     /// number, boolean or nil, which allocates nothing.
+    #[inline(always)]
     unsafe fn push_term(
         &self,
         raw: &mlua::state::RawLua,
@@ -419,18 +421,33 @@ impl LuaHost {
             Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
             Term::Int(i) => ffi::lua_pushinteger(state, i),
             Term::Num(x) => ffi::lua_pushnumber(state, x),
-            Term::Str(id) => {
-                let index = id.0 as usize;
-                match self.cache_of(index).borrow().get(index) {
-                    Some(Some(s)) => raw.push(s)?,
-                    _ => match uncached.next() {
-                        Some(s) => raw.push(s)?,
-                        None => ffi::lua_pushnil(state), // cannot happen
-                    },
-                }
-            }
+            Term::Str(id) => return self.push_string(raw, id, uncached),
         }
         Ok(())
+    }
+
+    /// [`LuaHost::push_term`] of a string.
+    ///
+    /// # Safety
+    /// As [`LuaHost::push_term`].
+    #[inline(never)]
+    unsafe fn push_string(
+        &self,
+        raw: &mlua::state::RawLua,
+        id: crate::term::StrId,
+        uncached: &mut std::slice::Iter<'_, mlua::LuaString>,
+    ) -> mlua::Result<()> {
+        let index = id.0 as usize;
+        match self.cache_of(index).borrow().get(index) {
+            Some(Some(s)) => raw.push(s),
+            _ => match uncached.next() {
+                Some(s) => raw.push(s),
+                None => {
+                    ffi::lua_pushnil(raw.state()); // cannot happen
+                    Ok(())
+                }
+            },
+        }
     }
 
     /// Makes the list [`Host::first_possible`] fills, on its first use.
