@@ -188,6 +188,11 @@ pub struct Machine {
     /// The lists [`Machine::attempt_witnesses`] fills, kept for the next batch.
     batch: Batch,
     spare: Spare,
+    /// Solvers of exhausted witness choices, for the next conditions (at most
+    /// [`MAX_SPARE`]). Boxed as a choice point keeps them: each moves between a choice and
+    /// this list without an allocation.
+    #[allow(clippy::vec_box)]
+    spare_solvers: Vec<Box<Solver>>,
 }
 
 /// A batch of witnesses whose leading action's `Poss` is tried in one host call: the
@@ -251,6 +256,7 @@ impl Machine {
             args: Vec::new(),
             batch: Batch::default(),
             spare: Vec::new(),
+            spare_solvers: Vec::new(),
         }
     }
 
@@ -377,7 +383,7 @@ impl Machine {
                     self.cont = cons(&mut self.spare, Item::Run(branch, env), cont);
                     return Ok(true);
                 }
-                Alternative::Witnesses { solver, then } => {
+                Alternative::Witnesses { solver, then } => 'witnesses: {
                     let then = *then;
                     let Some((action, seq)) = leading_action(&self.program, then) else {
                         if solver.next(self.ctx(host))? {
@@ -387,7 +393,7 @@ impl Machine {
                             self.choices.push(choice);
                             return Ok(true);
                         }
-                        continue;
+                        break 'witnesses;
                     };
                     // What running `then` in a witness's bindings would do first: its leading
                     // action, tried here; a witness whose action is not possible is followed
@@ -421,6 +427,10 @@ impl Machine {
                     return Ok(true);
                 }
             }
+            // A witness choice with no witness left.
+            if let Alternative::Witnesses { solver, .. } = choice.alternative {
+                self.recycle_solver(solver);
+            }
         }
         Ok(false)
     }
@@ -443,13 +453,25 @@ impl Machine {
         Ok(())
     }
 
-    /// A solver for a binding condition: the frame with `vars` unbound.
-    fn solver(&self, formula: u32, env: &Env, vars: &[u16]) -> Solver {
+    /// A solver for a binding condition: the frame with `vars` unbound (a spare one made
+    /// anew, when there is one).
+    fn solver(&mut self, formula: u32, env: &Env, vars: &[u16]) -> Box<Solver> {
+        if let Some(mut solver) = self.spare_solvers.pop() {
+            solver.restart(formula, self.node, env, vars);
+            return solver;
+        }
         let mut bindings: Bindings = env.to_vec();
         for slot in vars {
             bindings[*slot as usize] = None;
         }
-        Solver::new(formula, self.node, bindings)
+        Box::new(Solver::new(formula, self.node, bindings))
+    }
+
+    /// Keeps a solver the search is done with for the next [`Machine::solver`].
+    fn recycle_solver(&mut self, solver: Box<Solver>) {
+        if self.spare_solvers.len() < MAX_SPARE {
+            self.spare_solvers.push(solver);
+        }
     }
 
     /// Attempts the primitive action statement `stmt` in the frame `env`: counts it (SPEC §15
@@ -673,6 +695,7 @@ impl Machine {
                                 env = witness;
                                 true
                             } else {
+                                self.recycle_solver(solver);
                                 false
                             }
                         }
@@ -697,6 +720,7 @@ impl Machine {
                         Some(vars) => {
                             let mut solver = self.solver(cond.formula, &env, vars);
                             if !solver.next(self.ctx(host))? {
+                                self.recycle_solver(solver);
                                 self.cont = again.and_then(|frame| frame.next.clone());
                                 return Ok(true);
                             }
@@ -748,6 +772,7 @@ impl Machine {
                         return Ok(false);
                     }
                     if !solver.next(self.ctx(host))? {
+                        self.recycle_solver(solver);
                         return Ok(false);
                     }
                     let witness = env_of(solver.bindings());

@@ -126,13 +126,31 @@ fn ground(args: &[Operand], bindings: &[Option<Term>]) -> Option<SmallVec<[Term;
 }
 
 impl Solver {
-    /// The solver, boxed with its lists cut to their length, to be kept in a choice point
-    /// until the search backtracks into it (a long execution keeps one per loop iteration).
-    pub fn into_kept(mut self) -> Box<Solver> {
+    /// The solver with its lists cut to their length, to be kept in a choice point until
+    /// the search backtracks into it (a long execution keeps one per loop iteration).
+    pub fn into_kept(mut self: Box<Solver>) -> Box<Solver> {
         self.bindings.shrink_to_fit();
         self.trail.shrink_to_fit();
         self.choices.shrink_to_fit();
-        Box::new(self)
+        self
+    }
+
+    /// Makes this solver a new one of `formula` at `node` in the frame `env` with `vars`
+    /// unbound, keeping its lists' room (a search makes one per `pi` it runs).
+    pub fn restart(
+        &mut self,
+        formula: FormulaId,
+        node: NodeId,
+        env: &[Option<Term>],
+        vars: &[Slot],
+    ) {
+        let mut bindings = std::mem::take(&mut self.bindings);
+        bindings.clear();
+        bindings.extend_from_slice(env);
+        for slot in vars {
+            bindings[*slot as usize] = None;
+        }
+        *self = Solver::new(formula, node, bindings);
     }
 
     pub fn new(formula: FormulaId, node: NodeId, bindings: Bindings) -> Solver {
