@@ -362,6 +362,16 @@ impl Machine {
         });
     }
 
+    /// Pushes a choice point for the next witnesses of `solver`, each to run `then` and then
+    /// `cont`.
+    fn push_witnesses(&mut self, cont: Cont, solver: Box<Solver>, then: StmtId) {
+        let alternative = Alternative::Witnesses {
+            solver: solver.into_kept(),
+            then,
+        };
+        self.push_choice(cont, alternative);
+    }
+
     /// Resumes the newest choice point with an alternative left; false when none has.
     fn backtrack(&mut self, host: &dyn Host) -> Result<bool> {
         while let Some(mut choice) = self.choices.pop() {
@@ -683,16 +693,8 @@ impl Machine {
                         Some(vars) => {
                             let mut solver = self.solver(cond.formula, &env, vars);
                             if solver.next(self.ctx(host))? {
-                                let witness = env_of(solver.bindings());
-                                let cont = self.cont.clone();
-                                self.push_choice(
-                                    cont,
-                                    Alternative::Witnesses {
-                                        solver: solver.into_kept(),
-                                        then: *then_branch,
-                                    },
-                                );
-                                env = witness;
+                                env = env_of(solver.bindings());
+                                self.push_witnesses(self.cont.clone(), solver, *then_branch);
                                 true
                             } else {
                                 self.recycle_solver(solver);
@@ -724,15 +726,8 @@ impl Machine {
                                 self.cont = again.and_then(|frame| frame.next.clone());
                                 return Ok(true);
                             }
-                            let witness = env_of(solver.bindings());
-                            self.push_choice(
-                                body_next.clone(),
-                                Alternative::Witnesses {
-                                    solver: solver.into_kept(),
-                                    then: *body,
-                                },
-                            );
-                            env = witness;
+                            env = env_of(solver.bindings());
+                            self.push_witnesses(body_next.clone(), solver, *body);
                         }
                         None => {
                             if !check(cond.formula, self.node, &env, self.ctx(host))? {
@@ -761,30 +756,15 @@ impl Machine {
                         // Its first witnesses too are tried in a batch: the choice point is
                         // pushed before any is found, and failing here resumes it at once
                         // (`backtrack`), which finds them and attempts the action for each.
-                        let cont = self.cont.clone();
-                        self.push_choice(
-                            cont,
-                            Alternative::Witnesses {
-                                solver: solver.into_kept(),
-                                then: *rest,
-                            },
-                        );
+                        self.push_witnesses(self.cont.clone(), solver, *rest);
                         return Ok(false);
                     }
                     if !solver.next(self.ctx(host))? {
                         self.recycle_solver(solver);
                         return Ok(false);
                     }
-                    let witness = env_of(solver.bindings());
-                    let cont = self.cont.clone();
-                    self.push_choice(
-                        cont,
-                        Alternative::Witnesses {
-                            solver: solver.into_kept(),
-                            then: *rest,
-                        },
-                    );
-                    env = witness;
+                    env = env_of(solver.bindings());
+                    self.push_witnesses(self.cont.clone(), solver, *rest);
                     stmt = *rest;
                 }
             }
