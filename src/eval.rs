@@ -466,15 +466,12 @@ impl Machine {
     /// A solver for a binding condition: the frame with `vars` unbound (a spare one made
     /// anew, when there is one).
     fn solver(&mut self, formula: u32, env: &Env, vars: &[u16]) -> Box<Solver> {
-        if let Some(mut solver) = self.spare_solvers.pop() {
-            solver.restart(formula, self.node, env, vars);
-            return solver;
-        }
-        let mut bindings: Bindings = env.to_vec();
-        for slot in vars {
-            bindings[*slot as usize] = None;
-        }
-        Box::new(Solver::new(formula, self.node, bindings))
+        let mut solver = self
+            .spare_solvers
+            .pop()
+            .unwrap_or_else(|| Box::new(Solver::new(formula, self.node, Vec::new())));
+        solver.restart(formula, self.node, env, vars);
+        solver
     }
 
     /// Keeps a solver the search is done with for the next [`Machine::solver`].

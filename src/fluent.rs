@@ -703,11 +703,10 @@ impl FluentStore {
     ) -> Result<Option<(u32, Tuple)>> {
         let cursor = self.cursor_at(world, host, fluent, node)?;
         let after = after.unwrap_or(SENTINEL);
-        if let Some(tuples) = first.and_then(|first| cursor.with_first(first, after)) {
+        if let Some(mut tuples) = first.and_then(|first| cursor.with_first(first, after)) {
             let found = tuples
-                .filter(|(_, tuple)| accept(tuple))
-                .map(|(slot, tuple)| (slot, tuple.clone()))
-                .next();
+                .find(|(_, tuple)| accept(tuple))
+                .map(|(slot, tuple)| (slot, tuple.clone()));
             return Ok(found);
         }
         let found = cursor

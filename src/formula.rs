@@ -259,26 +259,15 @@ impl Solver {
         else {
             return Ok(0);
         };
-        let at = (*fluent, self.node);
-        if binds_each_place(args, base) {
-            // Every tuple matches: the atom's places are distinct unbound variables.
-            return ctx.world.fluents.scan_each(
-                ctx.world,
-                ctx.host,
-                at,
-                after,
-                max,
-                |_| true,
-                visit,
-            );
-        }
+        // Every tuple matches when the atom's places are distinct unbound variables.
+        let every = binds_each_place(args, base);
         ctx.world.fluents.scan_each(
             ctx.world,
             ctx.host,
-            at,
+            (*fluent, self.node),
             after,
             max,
-            |tuple| matches(args, base, tuple),
+            |tuple| every || matches(args, base, tuple),
             visit,
         )
     }
