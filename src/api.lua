@@ -168,10 +168,13 @@ function helpers.message_of(r)
 end
 -- The first of n witnesses whose Poss holds (Host::first_possible, eval.rs's batches):
 -- list[2..] holds their arguments, arity each, one witness after the other; each is tried
--- in turn, list[1] saying which (for the caller to name it when Poss raises). 0 for none.
--- Uses no upvalue and no global: `first_possible` below is a copy of it without line
--- information.
-local function first_possible_lines(poss, list, n, arity, s)
+-- in turn, list[1] saying which (the host sets it to 0 first). 0 for none. Poss is called
+-- directly, so that LuaJIT compiles the return from it into this loop (through pcall, it
+-- cannot: "NYI: return to lower frame"). An error Poss raises at level 2 would then name a
+-- line of this loop, where the reference names none: the host does not pass this loop's
+-- error on, it calls that witness's Poss again on its own (lua_host.rs, `first_possible`).
+-- Uses no upvalue and no global.
+function helpers.first_possible(poss, list, n, arity, s)
   if arity == 1 then
     for i = 1, n do
       list[1] = i
@@ -197,45 +200,6 @@ local function first_possible_lines(poss, list, n, arity, s)
   end
   return 0
 end
--- The same loop calling Poss through pcall (as the reference calls it), raising its error
--- again as it came (level 0: nothing added).
-local function first_possible_pcall(poss, list, n, arity, s)
-  for i = 1, n do
-    list[1] = i
-    local b = arity * (i - 1) + 1
-    local ok, r
-    if arity == 1 then
-      ok, r = pcall(poss, list[b + 1], s)
-    elseif arity == 2 then
-      ok, r = pcall(poss, list[b + 1], list[b + 2], s)
-    elseif arity == 3 then
-      ok, r = pcall(poss, list[b + 1], list[b + 2], list[b + 3], s)
-    else
-      ok, r = pcall(poss, s)
-    end
-    if not ok then error(r, 0) end
-    if r then return i end
-  end
-  return 0
-end
--- An error a Poss raises at level 2 names its caller's position: the call from Rust had
--- none, and the reference calls Poss through pcall, which has none. So the loop Poss is
--- called from must have no line information: a copy of it loaded from bytecode stripped of
--- it, checked here to give no position; where that cannot be made (Lua 5.1's string.dump
--- keeps lines; LuaJIT 2.1.0-beta3 names line 0 of a stripped function; a host that loads no
--- bytecode), the pcall loop, which costs more per call (LuaJIT compiles it).
-local function without_lines(f)
-  local dump = string and string.dump
-  local loader = loadstring or load
-  if not (dump and loader) then return nil end
-  local ok, copy = pcall(function() return loader(dump(f, true)) end)
-  if not ok or type(copy) ~= "function" then return nil end
-  local raised = function() error("level 2", 2) end
-  local checked, message = pcall(copy, raised, {0, 0}, 1, 1, nil)
-  if checked or message ~= "level 2" then return nil end
-  return copy
-end
-helpers.first_possible = without_lines(first_possible_lines) or first_possible_pcall
 -- Whether every read a lowering made gives again what it gave (lowering_cache.rs: the
 -- layout of `reads`): raw equality, and for numbers the same subtype and sign of zero (kind
 -- 4: any table will do, its contents are read again). lowering_cache.rs, `Check`: when

@@ -154,6 +154,20 @@ impl Drop for Running {
 /// witnesses it is asked about at once, with the most arguments.
 const BATCH_ROOM: usize = 1 + crate::world::BATCH * crate::world::BATCH_ARITY;
 
+/// Whether the error value on top of the stack is a string that starts with a position in
+/// api.lua (its chunk is named `=golog`): `golog:` and a digit, the prefix `error` adds at a
+/// level that names a frame of api.lua's (`first_possible`'s loop, when `Poss` raised at level
+/// 2). Reads the string without converting anything.
+///
+/// # Safety
+/// `state` is a valid Lua state with a value on top.
+unsafe fn positioned_in_api(state: *mut ffi::lua_State) -> bool {
+    ffi::lua_type(state, -1) == ffi::LUA_TSTRING
+        && crate::raw_lua::string_bytes(state, -1)
+            .strip_prefix(b"golog:")
+            .is_some_and(|rest| rest.first().is_some_and(u8::is_ascii_digit))
+}
+
 pub struct LuaHost {
     lua: WeakLua,
     axioms: Table,
@@ -554,7 +568,12 @@ impl Host for LuaHost {
     /// The witnesses' `Poss` calls in one `lua_pcall` of the `first_possible` helper of
     /// api.lua, which calls `Poss` for each in turn from Lua: the calls `possible` would make,
     /// with the same arguments, situation table and axiom mark, without a call from Rust into
-    /// Lua (the C API's entry into the VM) per witness.
+    /// Lua (the C API's entry into the VM) per witness. The helper calls `Poss` directly (so
+    /// that LuaJIT compiles the return), so an error raised at level 2 names the helper's
+    /// line, where the reference (which calls `Poss` through `pcall`) and `possible` name
+    /// none. An error that starts with a position in api.lua is not passed on: that witness
+    /// and those after it are tried again one `possible` each, whose error is then the
+    /// one (SPEC §12 lets a backend call an axiom again). Any other error is passed on as is.
     fn first_possible(
         &self,
         world: &World,
@@ -587,6 +606,9 @@ impl Host for LuaHost {
                     raw.push(&self.helpers.first_possible)?;
                     self.push_axiom(raw, decl.poss)?;
                     self.push_batch_list(raw)?;
+                    // The mark: 0 until the helper's loop starts.
+                    ffi::lua_pushinteger(state, 0);
+                    ffi::lua_rawseti(state, -2, 1);
                     let mut uncached = uncached.iter();
                     for (k, term) in args.iter().enumerate() {
                         self.push_term(raw, *term, &mut uncached)?;
@@ -606,8 +628,13 @@ impl Host for LuaHost {
                 }
                 let status = ffi::lua_pcall(state, 5, 1, 0);
                 let outcome = if status != ffi::LUA_OK {
-                    let message = self.error_message(raw);
-                    // Which witness raised: the helper's mark in the list.
+                    let message = if positioned_in_api(state) {
+                        None
+                    } else {
+                        Some(self.error_message(raw))
+                    };
+                    // Which witness raised: the helper's mark in the list (0 when its loop
+                    // had not started).
                     let which = match self.push_batch_list(raw) {
                         Ok(()) => {
                             ffi::lua_rawgeti(state, -1, 1);
@@ -630,11 +657,19 @@ impl Host for LuaHost {
                 .filter(|&i| (1..=count).contains(&i))
                 .map(|i| i - 1)),
             Err((which, message)) => {
-                let i = usize::try_from(which).unwrap_or(1).clamp(1, count.max(1)) - 1;
-                Err(Error::Axiom {
-                    origin: Self::poss_origin(world, action, &args[i * arity..(i + 1) * arity]),
-                    message,
-                })
+                let i = usize::try_from(which).unwrap_or(0).clamp(1, count.max(1)) - 1;
+                match message {
+                    Some(message) => Err(Error::Axiom {
+                        origin: Self::poss_origin(world, action, &args[i * arity..][..arity]),
+                        message,
+                    }),
+                    // The witnesses before it did not hold.
+                    None => {
+                        let rest = (&args[i * arity..], arity, count - i);
+                        let found = crate::world::each_possible(self, world, action, rest, node)?;
+                        Ok(found.map(|k| i + k))
+                    }
+                }
             }
         }
     }

@@ -35,9 +35,9 @@ pub trait Host {
     ) -> Result<bool>;
     /// `A.Poss(args..., s)` for each of `count` argument lists (`args`, `arity` terms each,
     /// one after the other) in turn, in the situation `node`, until one is truthy: its index,
-    /// or `None` when none is. The calls are exactly those of [`Host::possible`] for each list
-    /// up to that one; an error is that call's. A host may make them without returning to
-    /// Rust in between.
+    /// or `None` when none is. The calls are those of [`Host::possible`] for each list up to
+    /// that one, in turn; an error is that call's. A host may make them without returning to
+    /// Rust in between, and may make a call again (the Lua host, after one raised: SPEC §12).
     fn first_possible(
         &self,
         world: &World,
