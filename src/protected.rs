@@ -12,7 +12,7 @@
 //! raw read, which allocates nothing and so cannot raise.
 //!
 //! In: a job (a closure over the raw stack) and the tables it works on. Out: the value
-//! the job left on top of the stack, or the error it raised. Invariant: a job owns nothing
+//! the job left on the stack (the first, of several), or the error it raised. Invariant: a job owns nothing
 //! with a destructor (only references), so a `longjmp` out of it skips no drop; the stack is
 //! restored to what it was on every path.
 
@@ -90,7 +90,9 @@ unsafe fn push_run_job(state: *mut ffi::lua_State) -> bool {
 }
 
 /// Runs `job` under `lua_pcall` on the current thread's stack, with the tables `args` at
-/// indices 1.., and returns the value it leaves on top (`Nil` when it leaves none).
+/// indices 1.., and returns the value it leaves on the stack (`Nil` when it leaves none; the
+/// first, bottom, one when it leaves several: `run_job` returns them all, and lua_pcall keeps
+/// one).
 ///
 /// # Safety
 /// `job` must own nothing with a destructor (a Lua error unwinds out of it without running

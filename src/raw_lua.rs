@@ -3,8 +3,8 @@
 //!
 //! - `value`: reading a fluent value an axiom returned: its tuples, or what is wrong with it,
 //!   and whether it is still the `prev` the axiom was given;
-//! - `build`: building an effect axiom's `prev` and `has_fval`'s result, and moving a
-//!   situation table;
+//! - `build`: building an effect axiom's `prev` and `has_fval`'s result;
+//! - `moves`: moving a situation table, reusing the entry tables it dropped;
 //! - `retract`: `Retract`'s pass over a list;
 //! - `check`: the lowering check's replay of its reads, and comparing a table-valued
 //!   `initially` with what a kept lowering holds;
@@ -42,6 +42,7 @@ use crate::term::{Interner, Term};
 mod atom;
 mod build;
 mod check;
+mod moves;
 mod retract;
 mod value;
 
@@ -51,8 +52,9 @@ mod fast_read_tests;
 mod same_program_tests;
 
 pub use atom::atom_query;
-pub use build::{fill_list, move_situation, new_list, new_tuple_list, EntryShape};
+pub use build::{fill_list, new_list, new_tuple_list};
 pub use check::{reads_unchanged, same_program, value_is, CheckPart, CheckStep, Expected};
+pub use moves::{move_situation, EntryShape, Record};
 pub use retract::retract_function;
 pub use value::{flatten, BadValue, Fast, Given, Ours, ReadValue, Room};
 

@@ -1153,10 +1153,13 @@ H.fails("effect returns s", {"fluent on"}, Do, {{"open"}, {"turnoff", {"3"}}, {"
 
 hostile!(
     /// Axioms that modify the situation table they were handed: append, remove, overwrite,
-    /// put holes, cycles and metatables in it (SPEC §15 rule 22: unspecified result, but
-    /// never a crash, a hang or a modified input).
+    /// put holes, cycles and metatables in it, put tables of their own in it (SPEC §15 rule
+    /// 22: unspecified result, but never a crash, a hang or a modified input; a backend that
+    /// writes over the entry tables it made must not write over these).
     axiom_mutates_situation,
     r###"
+local planted_entry, planted_args = {"up", {1}}, {"x"}
+local planted = H.snapshot({planted_entry, planted_args})
 local mutations = {
   append = function(s) s[#s + 1] = {"open", {}} end,
   remove = function(s) table.remove(s) end,
@@ -1183,6 +1186,16 @@ local mutations = {
   cycle = function(s) s[#s + 1] = s end,
   far = function(s) s[1000000] = {"open"} end,
   keys = function(s) s.name = "x" s[{}] = true s[-1] = {"open"} end,
+  plant = function(s)
+    local n = rawlen(s)
+    if n > 0 then s[n] = planted_entry end
+  end,
+  plant_args = function(s)
+    for i = 1, rawlen(s) do
+      local a = rawget(s, i)
+      if type(a) == "table" then a[2] = planted_args end
+    end
+  end,
 }
 local names = {}
 for name in pairs(mutations) do names[#names + 1] = name end
@@ -1223,6 +1236,8 @@ for _, name in ipairs(names) do
     H.survives("holds: " .. label, holds, {"on", {"5"}}, {{"turnoff", {"3"}}}, {env = E})
   end
 end
+local same, why = H.unchanged(planted)
+H.eq("the tables the axioms put into s: unchanged (" .. tostring(why) .. ")", same, true)
 "###
 );
 

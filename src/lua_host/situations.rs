@@ -12,18 +12,20 @@ use smallvec::SmallVec;
 
 use super::{host_error, LuaHost};
 use crate::error::Result;
-use crate::raw_lua;
+use crate::raw_lua::{self, Record};
 use crate::situation::{NodeId, Tree};
 use crate::term::Term;
 use crate::world::World;
 
-/// A pooled situation table, the node it stands for (with `len` entries), and how many
-/// running calls it was handed to.
+/// A pooled situation table, the node it stands for (with `len` entries), how many running
+/// calls it was handed to, and the record of the entry tables its moves made, which later
+/// moves write over (`raw_lua::move_situation`; made by its first move).
 pub(super) struct SitTable {
     pub(super) table: Table,
     pub(super) node: NodeId,
     pub(super) len: usize,
     pub(super) pinned: u32,
+    pub(super) made: Option<Table>,
 }
 
 /// The list room a new pooled situation table starts with (a robot's call, such as the
@@ -52,52 +54,55 @@ impl LuaHost {
             free.map(|i| sits.remove(i))
         };
         if let Some(sit) = free {
-            self.move_table(lua, world, &sit.table, sit.node, sit.len, node)?;
+            let record = sit.made.as_ref().map_or(Record::Skip, Record::In);
+            self.move_table(lua, world, (&sit.table, record), sit.node, sit.len, node)?;
             return Ok(sit.table);
         }
         let depth = world.tree.borrow().depth(node) as usize;
         let table = lua
             .create_table_with_capacity(depth, 0)
             .map_err(host_error)?;
-        self.move_table(lua, world, &table, crate::situation::ROOT, 0, node)?;
+        let root = crate::situation::ROOT;
+        self.move_table(lua, world, (&table, Record::Skip), root, 0, node)?;
         Ok(table)
     }
 
     /// Moves a situation table that stands for `from` (with `len` entries) to `node`; its
-    /// length there.
+    /// length there, and the record of its entries when the move made one.
     fn move_table(
         &self,
         lua: &Lua,
         world: &World,
-        table: &Table,
+        (table, record): (&Table, Record<'_>),
         from: NodeId,
         len: usize,
         node: NodeId,
-    ) -> Result<usize> {
+    ) -> Result<(usize, Option<Table>)> {
         let (keep, path) = {
             let tree = world.tree.borrow();
             if stands_for(&tree, from, len, node) {
-                return Ok(len);
+                return Ok((len, None));
             }
             let common = tree.common_ancestor(from, node);
             (tree.depth(common) as usize, tree.path_down(common, node))
         };
-        self.fill(lua, world, table, keep, len, &path)?;
-        Ok(keep + path.len())
+        let made = self.fill(lua, world, (table, record), keep, len, &path)?;
+        Ok((keep + path.len(), made))
     }
 
-    /// Drops the entries of a situation table after `keep` (of `len`) and appends a new
-    /// `{name, args}` for each node of `path` (`raw_lua::move_situation`), the name being the
-    /// string the lowering stored in the axiom table.
+    /// Drops the entries of a situation table after `keep` (of `len`) and appends a
+    /// `{name, args}` for each node of `path` (`raw_lua::move_situation`: new, or one an
+    /// earlier move made there, written over), the name being the string the lowering stored
+    /// in the axiom table; the record of its entries when it made one.
     fn fill(
         &self,
         lua: &Lua,
         world: &World,
-        table: &Table,
+        (table, record): (&Table, Record<'_>),
         keep: usize,
         len: usize,
         path: &[NodeId],
-    ) -> Result<()> {
+    ) -> Result<Option<Table>> {
         // Copied out of the tree, so that no borrow of it is held while Lua runs (inline for
         // the few actions and arguments of a usual move).
         let mut shapes: SmallVec<[raw_lua::EntryShape; 4]> = SmallVec::with_capacity(path.len());
@@ -113,7 +118,7 @@ impl LuaHost {
         let interner = world.interner.borrow();
         raw_lua::move_situation(
             lua,
-            (table, &self.axioms),
+            (table, &self.axioms, record),
             (keep, len),
             &shapes,
             &terms,
@@ -140,26 +145,39 @@ impl LuaHost {
                         node: crate::situation::ROOT,
                         len: 0,
                         pinned: 0,
+                        made: None,
                     });
                     sits.len() - 1
                 }
             }
         };
-        let (table, from, len) = {
+        let (from, len) = {
             let mut sits = self.sits.borrow_mut();
             let sit = &mut sits[index];
             sit.pinned += 1;
             // Already there (the next witness of a `pi`, tried at the same node): nothing to
-            // move, and no handle of the table to make.
+            // move.
             if stands_for(&world.tree.borrow(), sit.node, sit.len, node) {
                 return Ok(index);
             }
-            (sit.table.clone(), sit.node, sit.len)
+            (sit.node, sit.len)
         };
-        let len = self.move_table(lua, world, &table, from, len, node)?;
+        let (len, made) = {
+            // Borrowed while the move runs, which calls none of this host's methods but
+            // `node_of` (from Lua code a garbage collection step runs, through `has_fval`),
+            // which borrows the pool too.
+            let sits = self.sits.borrow();
+            let sit = &sits[index];
+            let record = sit.made.as_ref().map_or(Record::Make, Record::In);
+            self.move_table(lua, world, (&sit.table, record), from, len, node)?
+        };
         let mut sits = self.sits.borrow_mut();
-        sits[index].node = node;
-        sits[index].len = len;
+        let sit = &mut sits[index];
+        sit.node = node;
+        sit.len = len;
+        if made.is_some() {
+            sit.made = made;
+        }
         Ok(index)
     }
 }

@@ -1,9 +1,8 @@
 //! Building Lua tables raw: an effect axiom's `prev` and `has_fval`'s result (a new list of
-//! new tuple tables, SPEC §10, §15 rule 21), and moving a situation table to another node
-//! (SPEC §9's layout).
+//! new tuple tables, SPEC §10, §15 rule 21), and the lowering cache's reads list.
 //!
-//! In: tuples, or a situation table and the actions to append. Out: the new list (with the
-//! addresses of its tuple tables, for `prev`), or the moved table. Invariant: every job that
+//! In: tuples, or values. Out: the new list (with the addresses of its tuple tables, for
+//! `prev`), or the filled list. Invariant: every job that
 //! allocates runs under `protected` (`lua_pcall`), in a closure that owns nothing with a
 //! destructor, so running out of memory unwinds to the pcall and past no Rust frame.
 
@@ -20,7 +19,7 @@ use crate::term::{Interner, Term, Tuple};
 /// # Safety
 /// `state` is a valid Lua state with a free stack slot, in protected mode (pushing a string
 /// may allocate, and raise on running out of memory).
-unsafe fn push_term(state: *mut ffi::lua_State, term: Term, interner: &Interner) {
+pub(super) unsafe fn push_term(state: *mut ffi::lua_State, term: Term, interner: &Interner) {
     match term {
         Term::Bool(b) => ffi::lua_pushboolean(state, c_int::from(b)),
         Term::Int(i) => ffi::lua_pushinteger(state, i),
@@ -33,7 +32,7 @@ unsafe fn push_term(state: *mut ffi::lua_State, term: Term, interner: &Interner)
 }
 
 /// A Lua table size hint for `n` elements (a hint only: larger counts are capped).
-fn size_hint(n: usize) -> c_int {
+pub(super) fn size_hint(n: usize) -> c_int {
     c_int::try_from(n).unwrap_or(c_int::MAX)
 }
 
@@ -107,88 +106,11 @@ fn build_list(
     }
 }
 
-/// Where a situation entry's name is: the index of the action's name in the axiom table
-/// (`Action::name_value`), and its number of arguments.
-pub type EntryShape = (u32, usize);
-
-/// Moves a situation table (SPEC §9's layout) that holds `len` actions to one that keeps the
-/// first `keep` and then holds a new `{name, args}` table per action of `actions` (its name,
-/// read raw from `axioms`, and its number of arguments, which are the next ones of `terms`),
-/// with raw writes (an axiom may have given the table a metatable: SPEC §15 rule 22). The
-/// name is the string the lowering made: interning it again in Lua, which hashes it and
-/// looks it up, took 520 instructions for `place` on LuaJIT, against 20 for this read.
-pub fn move_situation(
-    lua: &Lua,
-    (table, axioms): (&Table, &Table),
-    (keep, len): (usize, usize),
-    actions: &[EntryShape],
-    terms: &[Term],
-    interner: &Interner,
-) -> mlua::Result<()> {
-    if actions.is_empty() {
-        return truncate_situation(lua, table, keep, len);
-    }
-    // SAFETY: `protected` runs the closure under lua_pcall with the table at index 1 and the
-    // axiom table at 2, so running out of memory while a table or string is made unwinds
-    // (longjmp) to its pcall, not past a Rust frame with a destructor: the closure owns
-    // nothing. It uses three stack slots above them (an entry, its arguments, a term), within
-    // the LUA_MINSTACK free slots of the C function it runs in (see `protected::run_job`);
-    // lua_rawgeti reads without a metamethod or an allocation. Nothing is left on the stack.
-    unsafe {
-        protected(lua, &[table, axioms], |state| {
-            for i in (keep + 1..=len).rev() {
-                ffi::lua_pushnil(state);
-                ffi::lua_rawseti(state, 1, i as ffi::lua_Integer);
-            }
-            let mut rest = terms;
-            for (k, &(name, n_args)) in actions.iter().enumerate() {
-                let (args, after) = rest.split_at(n_args.min(rest.len()));
-                rest = after;
-                ffi::lua_createtable(state, 2, 0);
-                ffi::lua_rawgeti(state, 2, ffi::lua_Integer::from(name));
-                ffi::lua_rawseti(state, -2, 1);
-                push_terms_table(state, args, interner);
-                ffi::lua_rawseti(state, -2, 2);
-                ffi::lua_rawseti(state, 1, (keep + k + 1) as ffi::lua_Integer);
-            }
-            ffi::lua_settop(state, 0);
-        })?;
-    }
-    Ok(())
-}
-
-/// Drops the entries of a situation table after `keep` (of `len`), the move back to an
-/// ancestor: without a protected call (which cost about 1 100 instructions on LuaJIT, more
-/// than the writes), since writing nil to a key the table holds allocates nothing.
-fn truncate_situation(lua: &Lua, table: &Table, keep: usize, len: usize) -> mlua::Result<()> {
-    on_table(lua, table, |raw| {
-        let state = raw.state();
-        // SAFETY: the table is on top with a free slot above it (`on_table`). lua_rawgeti
-        // reads without a metamethod or an allocation; lua_rawseti writes nil only where the
-        // read found a value, so the key is in the table (its array part or a node of its
-        // hash part) and the write only stores (no new key, no resize, no write barrier for
-        // nil): nothing can raise. An entry an axiom set to nil is nil already and is left so.
-        unsafe {
-            for i in (keep + 1..=len).rev() {
-                let i = i as ffi::lua_Integer;
-                ffi::lua_rawgeti(state, -1, i);
-                let held = ffi::lua_type(state, -1) != ffi::LUA_TNIL;
-                ffi::lua_settop(state, -2);
-                if held {
-                    ffi::lua_pushnil(state);
-                    ffi::lua_rawseti(state, -2, i);
-                }
-            }
-        }
-        Ok(())
-    })
-}
-
 /// Runs `job` with `table` pushed on top of the current stack and room for one value more
 /// (lua_checkstack fails without raising; pushing the table moves an existing value), then
 /// restores the stack, on every path. For jobs that cannot raise (no allocation, no
 /// metamethod), which so need no protected call.
-fn on_table(
+pub(super) fn on_table(
     lua: &Lua,
     table: &Table,
     job: impl FnOnce(&mlua::state::RawLua) -> mlua::Result<()>,
