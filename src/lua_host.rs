@@ -604,7 +604,8 @@ impl Host for LuaHost {
                 }
                 let pushed = (|| -> mlua::Result<()> {
                     raw.push(&self.helpers.first_possible)?;
-                    self.push_axiom(raw, decl.poss)?;
+                    raw.push(&self.axioms)?;
+                    ffi::lua_pushinteger(state, ffi::lua_Integer::from(decl.poss));
                     self.push_batch_list(raw)?;
                     // The mark: 0 until the helper's loop starts.
                     ffi::lua_pushinteger(state, 0);
@@ -626,7 +627,7 @@ impl Host for LuaHost {
                     ffi::lua_settop(state, top);
                     return Err(e);
                 }
-                let status = ffi::lua_pcall(state, 5, 1, 0);
+                let status = ffi::lua_pcall(state, 6, 1, 0);
                 let outcome = if status != ffi::LUA_OK {
                     let message = if positioned_in_api(state) {
                         None
