@@ -18,14 +18,24 @@ use crate::term::Term;
 use crate::world::World;
 
 /// A pooled situation table, the node it stands for (with `len` entries), how many running
-/// calls it was handed to, and the record of the entry tables its moves made, which later
-/// moves write over (`raw_lua::move_situation`; made by its first move).
+/// calls it was handed to, whether a move has dropped entries of it, and the record of the
+/// entry tables its moves made, which later moves write over (`raw_lua::move_situation`;
+/// made by its first move after one dropped entries: a search that only goes forward, such
+/// as most of a robot's small `Do`, would pay for a record it never uses).
 pub(super) struct SitTable {
     pub(super) table: Table,
     pub(super) node: NodeId,
     pub(super) len: usize,
     pub(super) pinned: u32,
+    pub(super) dropped: bool,
     pub(super) made: Option<Table>,
+}
+
+/// What a move did: the table's length, whether it dropped entries, and the record it made.
+struct Moved {
+    len: usize,
+    dropped: bool,
+    made: Option<Table>,
 }
 
 /// The list room a new pooled situation table starts with (a robot's call, such as the
@@ -67,8 +77,7 @@ impl LuaHost {
         Ok(table)
     }
 
-    /// Moves a situation table that stands for `from` (with `len` entries) to `node`; its
-    /// length there, and the record of its entries when the move made one.
+    /// Moves a situation table that stands for `from` (with `len` entries) to `node`.
     fn move_table(
         &self,
         lua: &Lua,
@@ -77,17 +86,25 @@ impl LuaHost {
         from: NodeId,
         len: usize,
         node: NodeId,
-    ) -> Result<(usize, Option<Table>)> {
+    ) -> Result<Moved> {
         let (keep, path) = {
             let tree = world.tree.borrow();
             if stands_for(&tree, from, len, node) {
-                return Ok((len, None));
+                return Ok(Moved {
+                    len,
+                    dropped: false,
+                    made: None,
+                });
             }
             let common = tree.common_ancestor(from, node);
             (tree.depth(common) as usize, tree.path_down(common, node))
         };
         let made = self.fill(lua, world, (table, record), keep, len, &path)?;
-        Ok((keep + path.len(), made))
+        Ok(Moved {
+            len: keep + path.len(),
+            dropped: keep < len,
+            made,
+        })
     }
 
     /// Drops the entries of a situation table after `keep` (of `len`) and appends a
@@ -145,6 +162,7 @@ impl LuaHost {
                         node: crate::situation::ROOT,
                         len: 0,
                         pinned: 0,
+                        dropped: false,
                         made: None,
                     });
                     sits.len() - 1
@@ -162,21 +180,26 @@ impl LuaHost {
             }
             (sit.node, sit.len)
         };
-        let (len, made) = {
+        let moved = {
             // Borrowed while the move runs, which calls none of this host's methods but
             // `node_of` (from Lua code a garbage collection step runs, through `has_fval`),
             // which borrows the pool too.
             let sits = self.sits.borrow();
             let sit = &sits[index];
-            let record = sit.made.as_ref().map_or(Record::Make, Record::In);
+            let record = match &sit.made {
+                Some(made) => Record::In(made),
+                None if sit.dropped => Record::Make,
+                None => Record::Skip,
+            };
             self.move_table(lua, world, (&sit.table, record), from, len, node)?
         };
         let mut sits = self.sits.borrow_mut();
         let sit = &mut sits[index];
         sit.node = node;
-        sit.len = len;
-        if made.is_some() {
-            sit.made = made;
+        sit.len = moved.len;
+        sit.dropped |= moved.dropped;
+        if moved.made.is_some() {
+            sit.made = moved.made;
         }
         Ok(index)
     }
