@@ -154,6 +154,20 @@ impl Drop for Running {
 /// witnesses it is asked about at once, with the most arguments.
 const BATCH_ROOM: usize = 1 + crate::world::BATCH * crate::world::BATCH_ARITY;
 
+/// `lua_rawseti` at an index that fits a C int (a batch list's), called directly on Lua 5.1
+/// and LuaJIT, whose C API takes an int there: mlua-sys's wrapper converts a `lua_Integer`
+/// with a check first (21 M of the 5.8 G instructions of `queens_scan/first/20` on LuaJIT).
+///
+/// # Safety
+/// As `lua_rawseti`.
+#[inline(always)]
+unsafe fn raw_seti(state: *mut ffi::lua_State, idx: c_int, n: c_int) {
+    #[cfg(feature = "lua54")]
+    ffi::lua_rawseti(state, idx, ffi::lua_Integer::from(n));
+    #[cfg(not(feature = "lua54"))]
+    ffi::lua_rawseti_(state, idx, n);
+}
+
 /// Whether the error value on top of the stack is a string that starts with a position in
 /// api.lua (its chunk is named `=golog`): `golog:` and a digit, the prefix `error` adds at a
 /// level that names a frame of api.lua's (`first_possible`'s loop, when `Poss` raised at level
@@ -609,11 +623,11 @@ impl Host for LuaHost {
                     self.push_batch_list(raw)?;
                     // The mark: 0 until the helper's loop starts.
                     ffi::lua_pushinteger(state, 0);
-                    ffi::lua_rawseti(state, -2, 1);
+                    raw_seti(state, -2, 1);
                     let mut uncached = uncached.iter();
                     for (k, term) in args.iter().enumerate() {
                         self.push_term(raw, *term, &mut uncached)?;
-                        ffi::lua_rawseti(state, -2, (k + 2) as ffi::lua_Integer);
+                        raw_seti(state, -2, (k + 2) as c_int);
                     }
                     ffi::lua_pushinteger(state, count as ffi::lua_Integer);
                     ffi::lua_pushinteger(state, arity as ffi::lua_Integer);
