@@ -76,16 +76,56 @@ fn cons(spare: &mut Spare, item: Item, next: Cont) -> Cont {
 
 /// Keeps a frame taken off the continuation as a spare when nothing else holds it (a choice
 /// point may); otherwise it is only dropped.
-fn recycle(spare: &mut Spare, mut frame: Rc<Frame>) {
+fn recycle(spare: &mut Spare, envs: &mut SpareEnvs, mut frame: Rc<Frame>) {
     if spare.len() >= MAX_SPARE {
         return;
     }
     if let Some(unused) = Rc::get_mut(&mut frame) {
         // Its variables and the rest of the list are released now (the rest is held by the
         // continuation, which took a copy of it).
-        unused.item = Item::Exit;
+        if let Item::Run(_, env) | Item::SeqFrom(_, _, env) =
+            std::mem::replace(&mut unused.item, Item::Exit)
+        {
+            envs.keep(env);
+        }
         unused.next = None;
         spare.push(frame);
+    }
+}
+
+/// Frames of variables the search no longer uses, made into new ones without a heap
+/// allocation: queens(20) made three per node (a witness's bindings twice, a procedure's
+/// frame), some 250 instructions of malloc and free each.
+#[derive(Default)]
+struct SpareEnvs(Vec<Env>);
+
+impl SpareEnvs {
+    /// Keeps `env` when nothing else holds it (at most [`MAX_SPARE`]); otherwise it is only
+    /// dropped.
+    fn keep(&mut self, env: Env) {
+        if self.0.len() < MAX_SPARE && Rc::strong_count(&env) == 1 && Rc::weak_count(&env) == 0 {
+            self.0.push(env);
+        }
+    }
+
+    /// A frame of `len` slots, slot `i` holding `slot(i)`.
+    fn make(&mut self, len: usize, slot: impl Fn(usize) -> Option<Term>) -> Env {
+        if let Some(at) = self.0.iter().rposition(|env| env.len() == len) {
+            let mut env = self.0.swap_remove(at);
+            if let Some(slots) = Rc::get_mut(&mut env) {
+                for (i, value) in slots.iter_mut().enumerate() {
+                    *value = slot(i);
+                }
+                return env;
+            }
+        }
+        (0..len).map(slot).collect()
+    }
+
+    /// A frame holding `bindings`.
+    fn copy(&mut self, bindings: &Bindings) -> Env {
+        let values = bindings.as_slice();
+        self.make(values.len(), |i| values[i])
     }
 }
 
@@ -193,6 +233,7 @@ pub struct Machine {
     /// this list without an allocation.
     #[allow(clippy::vec_box)]
     spare_solvers: Vec<Box<Solver>>,
+    spare_envs: SpareEnvs,
 }
 
 /// A batch of witnesses whose leading action's `Poss` is tried in one host call: the
@@ -216,10 +257,6 @@ enum Tried {
     NonePossible,
     /// The solver has no witness left.
     NoWitness,
-}
-
-fn env_of(bindings: &Bindings) -> Env {
-    Rc::from(bindings.as_slice())
 }
 
 impl Machine {
@@ -257,6 +294,7 @@ impl Machine {
             batch: Batch::default(),
             spare: Vec::new(),
             spare_solvers: Vec::new(),
+            spare_envs: SpareEnvs::default(),
         }
     }
 
@@ -336,7 +374,7 @@ impl Machine {
                 }
                 Item::Progress(start) => self.node != *start,
             };
-            recycle(&mut self.spare, frame);
+            recycle(&mut self.spare, &mut self.spare_envs, frame);
             if !ok && !self.backtrack(host)? {
                 return Ok(None);
             }
@@ -397,7 +435,7 @@ impl Machine {
                     let then = *then;
                     let Some((action, seq)) = leading_action(&self.program, then) else {
                         if solver.next(self.ctx(host))? {
-                            let env = env_of(solver.bindings());
+                            let env = self.spare_envs.copy(solver.bindings());
                             let cont = choice.cont.clone();
                             self.cont = cons(&mut self.spare, Item::Run(then, env), cont);
                             self.choices.push(choice);
@@ -421,7 +459,7 @@ impl Machine {
                                 let cont = choice.cont.clone();
                                 self.cont = match seq {
                                     Some(seq) => {
-                                        let env = env_of(solver.bindings());
+                                        let env = self.spare_envs.copy(solver.bindings());
                                         cons(&mut self.spare, Item::SeqFrom(seq, 1, env), cont)
                                     }
                                     None => cont,
@@ -653,13 +691,13 @@ impl Machine {
                     let decl = &self.world.domain.procs[*proc as usize];
                     // The parameters, then the procedure's own variables unbound, made in
                     // place (one allocation: the range's length is known).
-                    let frame: Env = (0..decl.frame_size)
-                        .map(|i| args.get(i).map(|arg| resolve(*arg, &env)))
-                        .collect();
+                    let frame = self.spare_envs.make(decl.frame_size, |i| {
+                        args.get(i).map(|arg| resolve(*arg, &env))
+                    });
                     self.depth += 1;
                     self.cont = cons(&mut self.spare, Item::Exit, self.cont.take());
                     stmt = decl.body;
-                    env = frame;
+                    self.spare_envs.keep(std::mem::replace(&mut env, frame));
                 }
                 Stmt::Test(formula) => {
                     return check(*formula, self.node, &env, self.ctx(host));
@@ -690,7 +728,11 @@ impl Machine {
                         Some(vars) => {
                             let mut solver = self.solver(cond.formula, &env, vars);
                             if solver.next(self.ctx(host))? {
-                                env = env_of(solver.bindings());
+                                let old = std::mem::replace(
+                                    &mut env,
+                                    self.spare_envs.copy(solver.bindings()),
+                                );
+                                self.spare_envs.keep(old);
                                 self.push_witnesses(self.cont.clone(), solver, *then_branch);
                                 true
                             } else {
@@ -723,7 +765,11 @@ impl Machine {
                                 self.cont = again.and_then(|frame| frame.next.clone());
                                 return Ok(true);
                             }
-                            env = env_of(solver.bindings());
+                            let old = std::mem::replace(
+                                &mut env,
+                                self.spare_envs.copy(solver.bindings()),
+                            );
+                            self.spare_envs.keep(old);
                             self.push_witnesses(body_next.clone(), solver, *body);
                         }
                         None => {
@@ -760,7 +806,8 @@ impl Machine {
                         self.recycle_solver(solver);
                         return Ok(false);
                     }
-                    env = env_of(solver.bindings());
+                    let old = std::mem::replace(&mut env, self.spare_envs.copy(solver.bindings()));
+                    self.spare_envs.keep(old);
                     self.push_witnesses(self.cont.clone(), solver, *rest);
                     stmt = *rest;
                 }
