@@ -173,10 +173,10 @@ end
 -- cannot: "NYI: return to lower frame"). An error Poss raises at level 2 would then name a
 -- line of this loop, where the reference names none: the host does not pass this loop's
 -- error on, it calls that witness's Poss again on its own (lua_host.rs, `first_possible`).
--- `Poss` is axioms[poss_id] (the lowering's axiom table, which no Lua code but this has:
--- no metatable). Uses no upvalue and no global.
-function helpers.first_possible(axioms, poss_id, list, n, arity, s)
-  local poss = axioms[poss_id]
+-- `Poss` is list[0][poss_id] (list[0] is the lowering's axiom table, which no Lua code but
+-- this has: no metatable). Uses no upvalue and no global.
+function helpers.first_possible(poss_id, list, n, arity, s)
+  local poss = list[0][poss_id]
   if arity == 1 then
     for i = 1, n do
       list[1] = i

@@ -23,7 +23,7 @@ use std::cell::{Cell, RefCell};
 use std::os::raw::c_int;
 use std::rc::Rc;
 
-use mlua::{ffi, Function, Lua, Table, Value, WeakLua};
+use mlua::{ffi, Function, Lua, RegistryKey, Table, Value, WeakLua};
 
 use crate::ast::{ActionId, FluentId};
 use crate::domain::{AxiomId, Initially};
@@ -93,6 +93,9 @@ pub struct Shared {
 pub struct Helpers {
     pub message_of: Function,
     pub first_possible: Function,
+    /// `first_possible` in the registry too: a batch pushes it with one raw read of the
+    /// registry, cheaper than moving a handle's value over from mlua's reference thread.
+    pub first_possible_key: RegistryKey,
     pub unchanged: Function,
     pub snapshot: Function,
     pub ours_prefix: Function,
@@ -108,9 +111,14 @@ impl Shared {
             .named_registry_value("golog.helpers")
             .map_err(host_error)?;
         let get = |name: &str| -> Result<Function> { table.raw_get(name).map_err(host_error) };
+        let first_possible = get("first_possible")?;
+        let first_possible_key = lua
+            .create_registry_value(&first_possible)
+            .map_err(host_error)?;
         let helpers = Rc::new(Helpers {
             message_of: get("message_of")?,
-            first_possible: get("first_possible")?,
+            first_possible,
+            first_possible_key,
             unchanged: get("unchanged")?,
             snapshot: get("snapshot")?,
             ours_prefix: get("ours_prefix")?,
@@ -478,12 +486,14 @@ impl LuaHost {
         }
     }
 
-    /// Makes the list [`Host::first_possible`] fills, on its first use.
+    /// Makes the list [`Host::first_possible`] fills, on its first use, with the axiom table
+    /// at 0 (where api.lua's `first_possible` reads `Poss`).
     fn make_batch_list(&self, lua: &Lua) -> Result<()> {
         if self.batch_list.borrow().is_none() {
             let list = lua
                 .create_table_with_capacity(BATCH_ROOM, 0)
                 .map_err(host_error)?;
+            list.raw_set(0, &self.axioms).map_err(host_error)?;
             *self.batch_list.borrow_mut() = Some(list);
         }
         Ok(())
@@ -606,7 +616,8 @@ impl Host for LuaHost {
         let guard = self.begin_call(&lua, world, sees_s.then_some(node))?;
         let outcome = lua.exec_raw_lua(|raw| {
             // SAFETY: as in `call`: every push is of an existing value, a number, a boolean
-            // or nil, with room made first, so nothing raises before lua_pcall. The list was
+            // or nil, with room made first, so nothing raises before lua_pcall (the helper is
+            // read raw from the registry: no allocation, no metamethod). The list was
             // made with room for BATCH_ROOM values in its array part, so lua_rawseti at
             // 2..=1 + args.len() only stores (no allocation, no metamethod: raw). The borrows
             // of the caches end before Lua runs. The stack is restored to `top` on every path.
@@ -617,8 +628,8 @@ impl Host for LuaHost {
                     return Err(mlua::Error::StackError);
                 }
                 let pushed = (|| -> mlua::Result<()> {
-                    raw.push(&self.helpers.first_possible)?;
-                    raw.push(&self.axioms)?;
+                    let helper = self.helpers.first_possible_key.id();
+                    ffi::lua_rawgeti(state, ffi::LUA_REGISTRYINDEX, helper.into());
                     ffi::lua_pushinteger(state, ffi::lua_Integer::from(decl.poss));
                     self.push_batch_list(raw)?;
                     // The mark: 0 until the helper's loop starts.
@@ -641,7 +652,7 @@ impl Host for LuaHost {
                     ffi::lua_settop(state, top);
                     return Err(e);
                 }
-                let status = ffi::lua_pcall(state, 6, 1, 0);
+                let status = ffi::lua_pcall(state, 5, 1, 0);
                 let outcome = if status != ffi::LUA_OK {
                     let message = if positioned_in_api(state) {
                         None
