@@ -167,36 +167,36 @@ function helpers.message_of(r)
   return tostring(r)
 end
 -- The first of n witnesses whose Poss holds (Host::first_possible, eval.rs's batches):
--- list[2..] holds their arguments, arity each, one witness after the other; each is tried
--- in turn, list[1] saying which (the host sets it to 0 first). 0 for none. Poss is called
--- directly, so that LuaJIT compiles the return from it into this loop (through pcall, it
--- cannot: "NYI: return to lower frame"). An error Poss raises at level 2 would then name a
--- line of this loop, where the reference names none: the host does not pass this loop's
--- error on, it calls that witness's Poss again on its own (lua_host.rs, `first_possible`).
--- `Poss` is list[0][poss_id] (list[0] is the lowering's axiom table, which no Lua code but
--- this has: no metatable). Uses no upvalue and no global.
+-- list[1] is the lowering's axiom table, which no Lua code but this has (no metatable), and
+-- Poss is its element poss_id; list[3..] holds the witnesses' arguments, arity each, one
+-- witness after the other; each is tried in turn, list[2] saying which (the host sets it to
+-- 0 first). 0 for none. Poss is called directly, so that LuaJIT compiles the return from it
+-- into this loop (through pcall, it cannot: "NYI: return to lower frame"). An error Poss
+-- raises at level 2 would then name a line of this loop, where the reference names none:
+-- the host does not pass this loop's error on, it calls that witness's Poss again on its
+-- own (lua_host.rs, `first_possible`). Uses no upvalue and no global.
 function helpers.first_possible(poss_id, list, n, arity, s)
-  local poss = list[0][poss_id]
+  local poss = list[1][poss_id]
   if arity == 1 then
     for i = 1, n do
-      list[1] = i
-      if poss(list[i + 1], s) then return i end
+      list[2] = i
+      if poss(list[i + 2], s) then return i end
     end
   elseif arity == 2 then
     for i = 1, n do
-      list[1] = i
-      local b = 2 * i
+      list[2] = i
+      local b = 2 * i + 1
       if poss(list[b], list[b + 1], s) then return i end
     end
   elseif arity == 3 then
     for i = 1, n do
-      list[1] = i
-      local b = 3 * i - 1
+      list[2] = i
+      local b = 3 * i
       if poss(list[b], list[b + 1], list[b + 2], s) then return i end
     end
   else
     for i = 1, n do
-      list[1] = i
+      list[2] = i
       if poss(s) then return i end
     end
   end

@@ -158,9 +158,9 @@ impl Drop for Running {
     }
 }
 
-/// The values the list of [`Host::first_possible`] has room for: the mark and the most
-/// witnesses it is asked about at once, with the most arguments.
-const BATCH_ROOM: usize = 1 + crate::world::BATCH * crate::world::BATCH_ARITY;
+/// The values the list of [`Host::first_possible`] has room for: the axiom table, the mark
+/// and the most witnesses it is asked about at once, with the most arguments.
+const BATCH_ROOM: usize = 2 + crate::world::BATCH * crate::world::BATCH_ARITY;
 
 /// `lua_rawseti` at an index that fits a C int (a batch list's), called directly on Lua 5.1
 /// and LuaJIT, whose C API takes an int there: mlua-sys's wrapper converts a `lua_Integer`
@@ -487,13 +487,17 @@ impl LuaHost {
     }
 
     /// Makes the list [`Host::first_possible`] fills, on its first use, with the axiom table
-    /// at 0 (where api.lua's `first_possible` reads `Poss`).
+    /// at 1 (where api.lua's `first_possible` reads `Poss`). At 1, within the list part it was
+    /// made with: a key outside it (0 was tried) goes to the hash part, whose first key makes
+    /// Lua 5.1 and 5.4 resize the table to the integer keys it holds, none yet, so the list
+    /// part was dropped and each argument written later made a new key, allocating outside
+    /// a protected call (found by `tests/differential_memory.rs`).
     fn make_batch_list(&self, lua: &Lua) -> Result<()> {
         if self.batch_list.borrow().is_none() {
             let list = lua
                 .create_table_with_capacity(BATCH_ROOM, 0)
                 .map_err(host_error)?;
-            list.raw_set(0, &self.axioms).map_err(host_error)?;
+            list.raw_set(1, &self.axioms).map_err(host_error)?;
             *self.batch_list.borrow_mut() = Some(list);
         }
         Ok(())
@@ -605,7 +609,7 @@ impl Host for LuaHost {
         (args, arity, count): (&[Term], usize, usize),
         node: NodeId,
     ) -> Result<Option<usize>> {
-        if arity > crate::world::BATCH_ARITY || 1 + args.len() > BATCH_ROOM {
+        if arity > crate::world::BATCH_ARITY || 2 + args.len() > BATCH_ROOM {
             return crate::world::each_possible(self, world, action, (args, arity, count), node);
         }
         let decl = &world.domain.actions[action as usize];
@@ -618,8 +622,8 @@ impl Host for LuaHost {
             // SAFETY: as in `call`: every push is of an existing value, a number, a boolean
             // or nil, with room made first, so nothing raises before lua_pcall (the helper is
             // read raw from the registry: no allocation, no metamethod). The list was
-            // made with room for BATCH_ROOM values in its array part, so lua_rawseti at
-            // 2..=1 + args.len() only stores (no allocation, no metamethod: raw). The borrows
+            // made with room for BATCH_ROOM values in its array part (and holds no key
+            // outside it), so lua_rawseti at 2..=2 + args.len() only stores (no allocation, no metamethod: raw). The borrows
             // of the caches end before Lua runs. The stack is restored to `top` on every path.
             unsafe {
                 let state = raw.state();
@@ -634,11 +638,11 @@ impl Host for LuaHost {
                     self.push_batch_list(raw)?;
                     // The mark: 0 until the helper's loop starts.
                     ffi::lua_pushinteger(state, 0);
-                    raw_seti(state, -2, 1);
+                    raw_seti(state, -2, 2);
                     let mut uncached = uncached.iter();
                     for (k, term) in args.iter().enumerate() {
                         self.push_term(raw, *term, &mut uncached)?;
-                        raw_seti(state, -2, (k + 2) as c_int);
+                        raw_seti(state, -2, (k + 3) as c_int);
                     }
                     ffi::lua_pushinteger(state, count as ffi::lua_Integer);
                     ffi::lua_pushinteger(state, arity as ffi::lua_Integer);
@@ -663,7 +667,7 @@ impl Host for LuaHost {
                     // had not started).
                     let which = match self.push_batch_list(raw) {
                         Ok(()) => {
-                            ffi::lua_rawgeti(state, -1, 1);
+                            ffi::lua_rawgeti(state, -1, 2);
                             ffi::lua_tointeger(state, -1)
                         }
                         Err(_) => 0,

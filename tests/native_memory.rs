@@ -216,6 +216,76 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
     Ok(())
 }
 
+/// A `pi` whose witnesses' `Poss` is asked in batches, under a memory limit that rises 32
+/// bytes an attempt: each `Do` succeeds or fails with a `golog: ...` error, and once the limit
+/// is lifted the state gives the full trace again. (A batch list given a key outside its list
+/// part once lost that part on Lua 5.1 and 5.4, and its arguments then allocated outside a
+/// protected call: memory running out there skipped the call's cleanup, and every later `Do`
+/// was refused as called from inside an axiom.)
+#[test]
+fn batches_of_witnesses_with_memory_running_out_anywhere() -> Result<()> {
+    const DOMAIN: &str = r#"
+require "golog"
+D_fluents = Set{"col"}
+D_act = Set{"place"}
+D_proc = Set{}
+col = {name = "col", arity = 1, initially = {}}
+for c = 1, 20 do col.initially[c] = {c} end
+place = {name = "place", Poss = function(c, s)
+  for i = 1, #s do if s[i][2][1] == c or (c - s[i][2][1]) % 7 == 0 then return false end end
+  return true
+end}
+local pick = {"pi", {"c"}, {{"?", {"col", {"c"}}}, {"place", {"c"}}}}
+program = {pick, pick, pick, pick}
+"#;
+    let lua = native_common::lua()?;
+    lua.load(native_common::TRACE).exec()?;
+    lua.load(DOMAIN).exec()?;
+    let expected: String = lua.load("return trace((Do(program, {})))").eval()?;
+    assert_eq!(expected, "place(1) place(2) place(3) place(4)");
+    let attempt: Function = lua
+        .load("return function() return pcall(Do, program, {}) end")
+        .eval()?;
+    let (mut failed, mut succeeded) = (0, 0);
+    for n in 0..768 {
+        let margin = 32 * n;
+        let result =
+            native_common::under_limit(&lua, margin, || attempt.call::<(bool, Value)>(()))?;
+        match result {
+            Ok((true, _)) => succeeded += 1,
+            Ok((false, error)) => {
+                failed += 1;
+                let message = match error {
+                    Value::String(s) => s.to_string_lossy(),
+                    other => format!("{other:?}"),
+                };
+                assert!(
+                    message == "not enough memory"
+                        || (message.starts_with("golog: ")
+                            && message.ends_with("not enough memory")
+                            && !message.contains("internal error")),
+                    "within {margin} bytes: {message}"
+                );
+            }
+            // The call could not start (mlua's call, or `pcall` itself, had no room).
+            Err(mlua::Error::MemoryError(_)) => {}
+            Err(other) => return Err(other),
+        }
+        let got: String = lua
+            .load("local ok, s = pcall(Do, program, {}) return ok and trace(s) or s")
+            .eval()?;
+        assert_eq!(
+            got, expected,
+            "within {margin} bytes: after the limit is lifted"
+        );
+    }
+    assert!(
+        failed > 0 && succeeded > 0,
+        "the limits reached both sides: {failed} failed, {succeeded} succeeded"
+    );
+    Ok(())
+}
+
 /// The reference under a memory limit that rises 64 bytes an attempt, from what the state
 /// uses: each `Do` of the paper's program succeeds or fails, and once the limit is lifted the
 /// state gives the paper's trace again. (Memory running out just after an axiom returned
