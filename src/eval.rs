@@ -127,6 +127,12 @@ impl SpareEnvs {
         let values = bindings.as_slice();
         self.make(values.len(), |i| values[i])
     }
+
+    /// Makes `env` a frame holding `bindings`, keeping the one it held.
+    fn rebind(&mut self, env: &mut Env, bindings: &Bindings) {
+        let bound = self.copy(bindings);
+        self.keep(std::mem::replace(env, bound));
+    }
 }
 
 enum Alternative {
@@ -689,8 +695,8 @@ impl Machine {
                         });
                     }
                     let decl = &self.world.domain.procs[*proc as usize];
-                    // The parameters, then the procedure's own variables unbound, made in
-                    // place (one allocation: the range's length is known).
+                    // The parameters, then the procedure's own variables unbound, written
+                    // into a spare frame of that size, or else into one new allocation.
                     let frame = self.spare_envs.make(decl.frame_size, |i| {
                         args.get(i).map(|arg| resolve(*arg, &env))
                     });
@@ -728,11 +734,7 @@ impl Machine {
                         Some(vars) => {
                             let mut solver = self.solver(cond.formula, &env, vars);
                             if solver.next(self.ctx(host))? {
-                                let old = std::mem::replace(
-                                    &mut env,
-                                    self.spare_envs.copy(solver.bindings()),
-                                );
-                                self.spare_envs.keep(old);
+                                self.spare_envs.rebind(&mut env, solver.bindings());
                                 self.push_witnesses(self.cont.clone(), solver, *then_branch);
                                 true
                             } else {
@@ -765,11 +767,7 @@ impl Machine {
                                 self.cont = again.and_then(|frame| frame.next.clone());
                                 return Ok(true);
                             }
-                            let old = std::mem::replace(
-                                &mut env,
-                                self.spare_envs.copy(solver.bindings()),
-                            );
-                            self.spare_envs.keep(old);
+                            self.spare_envs.rebind(&mut env, solver.bindings());
                             self.push_witnesses(body_next.clone(), solver, *body);
                         }
                         None => {
@@ -806,8 +804,7 @@ impl Machine {
                         self.recycle_solver(solver);
                         return Ok(false);
                     }
-                    let old = std::mem::replace(&mut env, self.spare_envs.copy(solver.bindings()));
-                    self.spare_envs.keep(old);
+                    self.spare_envs.rebind(&mut env, solver.bindings());
                     self.push_witnesses(self.cont.clone(), solver, *rest);
                     stmt = *rest;
                 }

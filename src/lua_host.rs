@@ -92,8 +92,7 @@ pub struct Shared {
 /// The Lua helpers through which axioms are called (`api.lua`), fetched once.
 pub struct Helpers {
     pub message_of: Function,
-    pub first_possible: Function,
-    /// `first_possible` in the registry too: a batch pushes it with one raw read of the
+    /// `first_possible`, kept in the registry: a batch pushes it with one raw read of the
     /// registry, cheaper than moving a handle's value over from mlua's reference thread.
     pub first_possible_key: RegistryKey,
     pub unchanged: Function,
@@ -111,13 +110,11 @@ impl Shared {
             .named_registry_value("golog.helpers")
             .map_err(host_error)?;
         let get = |name: &str| -> Result<Function> { table.raw_get(name).map_err(host_error) };
-        let first_possible = get("first_possible")?;
         let first_possible_key = lua
-            .create_registry_value(&first_possible)
+            .create_registry_value(get("first_possible")?)
             .map_err(host_error)?;
         let helpers = Rc::new(Helpers {
             message_of: get("message_of")?,
-            first_possible,
             first_possible_key,
             unchanged: get("unchanged")?,
             snapshot: get("snapshot")?,
@@ -621,10 +618,11 @@ impl Host for LuaHost {
         let outcome = lua.exec_raw_lua(|raw| {
             // SAFETY: as in `call`: every push is of an existing value, a number, a boolean
             // or nil, with room made first, so nothing raises before lua_pcall (the helper is
-            // read raw from the registry: no allocation, no metamethod). The list was
-            // made with room for BATCH_ROOM values in its array part (and holds no key
-            // outside it), so lua_rawseti at 2..=2 + args.len() only stores (no allocation, no metamethod: raw). The borrows
-            // of the caches end before Lua runs. The stack is restored to `top` on every path.
+            // read raw from the registry: no allocation, no metamethod). The list was made
+            // with room for BATCH_ROOM values in its array part (and holds no key outside
+            // it), so lua_rawseti at 2..=2 + args.len() only stores (no allocation, no
+            // metamethod: raw). The borrows of the caches end before Lua runs. The stack is
+            // restored to `top` on every path.
             unsafe {
                 let state = raw.state();
                 let top = ffi::lua_gettop(state);

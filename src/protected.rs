@@ -12,9 +12,9 @@
 //! raw read, which allocates nothing and so cannot raise.
 //!
 //! In: a job (a closure over the raw stack) and the tables it works on. Out: the value
-//! the job left on the stack (the first, of several), or the error it raised. Invariant: a job owns nothing
-//! with a destructor (only references), so a `longjmp` out of it skips no drop; the stack is
-//! restored to what it was on every path.
+//! the job left on the stack (the first, of several), or the error it raised. Invariant: a
+//! job owns nothing with a destructor (only references), so a `longjmp` out of it skips no
+//! drop; the stack is restored to what it was on every path.
 
 use std::ffi::c_void;
 use std::os::raw::c_int;

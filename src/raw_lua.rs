@@ -4,7 +4,7 @@
 //! - `value`: reading a fluent value an axiom returned: its tuples, or what is wrong with it,
 //!   and whether it is still the `prev` the axiom was given;
 //! - `build`: building an effect axiom's `prev` and `has_fval`'s result;
-//! - `moves`: moving a situation table, reusing the entry tables it dropped;
+//! - `moves`: moving a situation table, writing over the entry tables earlier moves made;
 //! - `retract`: `Retract`'s pass over a list;
 //! - `check`: the lowering check's replay of its reads, and comparing a table-valued
 //!   `initially` with what a kept lowering holds;
