@@ -131,6 +131,30 @@ fn the_reference_says_not_enough_memory_too() -> Result<()> {
     Ok(())
 }
 
+/// How far above what the state uses a call may fail with Lua's own message.
+const EDGE: usize = 1024;
+
+/// Checks the error of a `Do` that failed within `margin` bytes more than the state used:
+/// golog's `not enough memory` (after an axiom's prefix when the axiom's own Lua code ran
+/// out, `golog: down.Poss(0): not enough memory`), or within [`EDGE`] bytes Lua's own,
+/// which says golog never ran; whether it was Lua's own.
+fn is_lua_own_failure(margin: usize, error: Value) -> bool {
+    let message = match error {
+        Value::String(s) => s.to_string_lossy(),
+        other => format!("{other:?}"),
+    };
+    if margin < EDGE && message == "not enough memory" {
+        return true;
+    }
+    assert!(
+        message.starts_with("golog: ")
+            && message.ends_with("not enough memory")
+            && !message.contains("internal error"),
+        "within {margin} bytes: {message}"
+    );
+    false
+}
+
 /// A program lowered on a kept domain lowering (src/lowering_cache.rs, `Found::Domain`), with
 /// Lua's memory running out at every point of that path in turn: the limit starts at what the
 /// state uses and rises 64 bytes an attempt, each attempt a new program (so none is kept
@@ -141,9 +165,6 @@ fn the_reference_says_not_enough_memory_too() -> Result<()> {
 /// reserves a userdata for its errors) or to put the caller's position before the message:
 /// Lua's own `not enough memory` is raised then, and is accepted there only (README.md,
 /// Decisions).
-/// How far above what the state uses a call may fail with Lua's own message.
-const EDGE: usize = 1024;
-
 #[test]
 fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Result<()> {
     const PROGRAM: &str =
@@ -177,21 +198,8 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
             succeeded += 1;
         } else {
             failed += 1;
-            let message = match error {
-                Value::String(s) => s.to_string_lossy(),
-                other => format!("{other:?}"),
-            };
-            if margin < EDGE && message == "not enough memory" {
+            if is_lua_own_failure(margin, error) {
                 at_the_edge += 1;
-            } else {
-                // From golog, or from an axiom's own Lua code (then after the axiom's prefix,
-                // `golog: down.Poss(0): not enough memory`).
-                assert!(
-                    message.starts_with("golog: ")
-                        && message.ends_with("not enough memory")
-                        && !message.contains("internal error"),
-                    "within {margin} bytes: {message}"
-                );
             }
         }
         lua.globals().set("program", program)?;
@@ -217,8 +225,9 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
 }
 
 /// A `pi` whose witnesses' `Poss` is asked in batches, under a memory limit that rises 32
-/// bytes an attempt: each `Do` succeeds or fails with a `golog: ...` error, and once the limit
-/// is lifted the state gives the full trace again. (A batch list given a key outside its list
+/// bytes an attempt: each `Do` succeeds or fails with `golog: ... not enough memory` (Lua's
+/// own message within [`EDGE`] bytes), and once the limit is lifted the state gives the full
+/// trace again. (A batch list given a key outside its list
 /// part once lost that part on Lua 5.1 and 5.4, and its arguments then allocated outside a
 /// protected call: memory running out there skipped the call's cleanup, and every later `Do`
 /// was refused as called from inside an axiom.)
@@ -255,17 +264,7 @@ program = {pick, pick, pick, pick}
             Ok((true, _)) => succeeded += 1,
             Ok((false, error)) => {
                 failed += 1;
-                let message = match error {
-                    Value::String(s) => s.to_string_lossy(),
-                    other => format!("{other:?}"),
-                };
-                assert!(
-                    message == "not enough memory"
-                        || (message.starts_with("golog: ")
-                            && message.ends_with("not enough memory")
-                            && !message.contains("internal error")),
-                    "within {margin} bytes: {message}"
-                );
+                is_lua_own_failure(margin, error);
             }
             // The call could not start (mlua's call, or `pcall` itself, had no room).
             Err(mlua::Error::MemoryError(_)) => {}
