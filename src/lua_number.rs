@@ -1,5 +1,6 @@
 //! A Lua number written as the host's `tostring` writes it, for the trace notation of the
-//! Rust API (COMPATIBILITY.md item 15: numbers as `tostring` gives them).
+//! Rust API and for every number an error message names (COMPATIBILITY.md item 15: numbers
+//! as `tostring` gives them).
 //!
 //! In: an `f64` (or an `i64` mlua read). Out: C's `%.14g` of it (Lua's `LUAI_NUMFFORMAT`), with Lua 5.4's `.0` after a
 //! float that looks like an integer; NaN as the C library writes it (`-nan` when its sign bit

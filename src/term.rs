@@ -205,54 +205,10 @@ impl Interner {
     pub fn show(&self, term: Term) -> String {
         match term {
             Term::Bool(b) => b.to_string(),
-            Term::Int(i) => i.to_string(),
-            Term::Num(f) => show_float(f),
+            Term::Int(i) => crate::lua_number::integer_text(i),
+            Term::Num(f) => crate::lua_number::float_text(f),
             Term::Str(s) => self.text(s),
         }
-    }
-}
-
-/// A float as Lua's `tostring` writes it (`%.14g`, with `.0` added to integral values on
-/// Lua 5.4, where floats are a subtype; Lua 5.1 numbers never reach here as integral floats).
-pub fn show_float(f: f64) -> String {
-    if f.is_infinite() {
-        return if f > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let mut text = format_g14(f);
-    if cfg!(feature = "lua54") && !text.contains(['.', 'e', 'n', 'i']) {
-        text.push_str(".0");
-    }
-    text
-}
-
-/// C's `%.14g`.
-fn format_g14(f: f64) -> String {
-    if f == 0.0 {
-        return if f.is_sign_negative() {
-            "-0".into()
-        } else {
-            "0".into()
-        };
-    }
-    let exponent = f.abs().log10().floor() as i32;
-    if !(-4..14).contains(&exponent) {
-        let s = format!("{:.13e}", f);
-        let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
-        let mantissa = trim_zeros(mantissa);
-        let exp: i32 = exp.parse().unwrap_or(0);
-        let sign = if exp < 0 { '-' } else { '+' };
-        format!("{}e{}{:02}", mantissa, sign, exp.abs())
-    } else {
-        let decimals = (13 - exponent).max(0) as usize;
-        trim_zeros(&format!("{:.*}", decimals, f)).to_string()
-    }
-}
-
-fn trim_zeros(s: &str) -> &str {
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        s
     }
 }
 
@@ -280,12 +236,5 @@ mod tests {
             Ok(Ordering::Less)
         );
         assert!(compare(Term::Int(2), three, &interner).is_err());
-    }
-
-    #[test]
-    fn floats_print_as_lua_does() {
-        assert_eq!(format_g14(0.1), "0.1");
-        assert_eq!(format_g14(1e20), "1e+20");
-        assert_eq!(format_g14(2.5), "2.5");
     }
 }

@@ -36,8 +36,8 @@ pub fn describe(v: &Value) -> &'static str {
 /// Lua's `tostring` of a key or number, for messages.
 pub(super) fn show_value(v: &Value) -> String {
     match v {
-        Value::Integer(i) => i.to_string(),
-        Value::Number(f) => crate::term::show_float(*f),
+        Value::Integer(i) => crate::lua_number::integer_text(*i),
+        Value::Number(f) => crate::lua_number::float_text(*f),
         Value::Boolean(b) => b.to_string(),
         Value::String(s) => s.to_string_lossy(),
         other => describe(other).to_string(),
