@@ -90,12 +90,14 @@ fn run<T>(lua: &Lua, body: impl FnOnce() -> Result<T>) -> std::result::Result<T,
     }
 }
 
-/// An error message as a Lua string. When Lua has no memory left to make it (a search that
-/// ran out of memory leaves its half-built tables behind, and Lua 5.1 and LuaJIT have no
-/// emergency collection), after a full collection; failing that, `nil`, which the wrappers
-/// raise as their preloaded `golog: not enough memory`.
+/// An error message as a Lua string, with the bytes of the Lua strings it quotes
+/// (`message_text`). When Lua has no memory left to make it (a search that ran out of memory
+/// leaves its half-built tables behind, and Lua 5.1 and LuaJIT have no emergency
+/// collection), after a full collection; failing that, `nil`, which the wrappers raise as
+/// their preloaded `golog: not enough memory`.
 fn message(lua: &Lua, text: &str) -> Value {
-    let make = || lua.create_string(text).map(Value::String);
+    let bytes = crate::message_text::to_bytes(text);
+    let make = || lua.create_string(&bytes).map(Value::String);
     make()
         .or_else(|_| lua.gc_collect().and_then(|()| make()))
         .unwrap_or(Value::Nil)

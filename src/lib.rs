@@ -19,6 +19,7 @@ pub mod lower;
 pub mod lowering_cache;
 pub mod lua_host;
 pub mod lua_number;
+pub mod message_text;
 pub mod protected;
 pub mod raw_lua;
 pub mod read_log;

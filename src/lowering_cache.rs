@@ -441,7 +441,7 @@ impl LoweringCache {
             let value: Value = table.raw_get(&key).map_err(host)?;
             // The name's bytes are shared, not copied: it is written out only in an error.
             let bytes = lowered.interner.shared_bytes(name);
-            let text = || String::from_utf8_lossy(&bytes).into_owned();
+            let text = || crate::message_text::from_bytes(&bytes);
             let value = initial_value(lua, &value, arity, &text, &mut lowered.interner)?;
             let same = match (&decl.initially, &value) {
                 (Initially::Value(Ok(old)), Ok(new)) => {
@@ -480,8 +480,8 @@ struct TableReads {
 /// n_gets, (key, kind, value) * n_gets`. `n` holds the list's length (values may be nil).
 /// With it, the same reads as steps over its slots for `raw_lua::reads_unchanged`.
 fn encode(lua: &Lua, mut reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
-    let mut envs: Vec<(String, Value)> = Vec::new();
-    let mut seen_env: AHashSet<String> = AHashSet::default();
+    let mut envs: Vec<(Vec<u8>, Value)> = Vec::new();
+    let mut seen_env: AHashSet<Vec<u8>> = AHashSet::default();
     let mut groups: Vec<TableReads> = Vec::new();
     let mut group_of: AHashMap<usize, usize> = AHashMap::default();
     let mut seen_int: AHashSet<(usize, usize)> = AHashSet::default();

@@ -70,7 +70,7 @@ pub unsafe fn string_at(state: *mut ffi::lua_State, index: c_int) -> String {
     if ffi::lua_type(state, index) != ffi::LUA_TSTRING {
         return "an error that is not a string".to_string();
     }
-    String::from_utf8_lossy(crate::raw_lua::string_bytes(state, index)).into_owned()
+    crate::message_text::from_bytes(crate::raw_lua::string_bytes(state, index))
 }
 
 /// Pushes `run_job`; false when it is not there (then what was pushed is not a function).

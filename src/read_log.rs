@@ -30,8 +30,8 @@ pub enum Read {
     Len(Table, usize),
     /// The number of keys `next` finds in the table (their values are `Get`s).
     Count(Table, usize),
-    /// `env[name]`, ordinary indexing, gave the value.
-    Env(String, Value),
+    /// `env[name]`, ordinary indexing, gave the value (`name`: a Lua string's bytes).
+    Env(Vec<u8>, Value),
 }
 
 /// The most reads one recording keeps. Each holds up to three Lua references, and Lua 5.1

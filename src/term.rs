@@ -196,8 +196,9 @@ impl Interner {
         self.strings[id.0 as usize].clone()
     }
 
+    /// The string `id` as message text: every byte kept, UTF-8 or not (`message_text`).
     pub fn text(&self, id: StrId) -> String {
-        String::from_utf8_lossy(self.bytes(id)).into_owned()
+        crate::message_text::from_bytes(self.bytes(id))
     }
 
     /// A term written as Lua's `tostring` would write it (the trace notation, COMPATIBILITY

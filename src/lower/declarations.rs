@@ -38,7 +38,7 @@ pub fn initial_value(
 
 impl Lowerer<'_> {
     fn read_set(&mut self, set_name: &str) -> Result<Vec<(Vec<u8>, StrId)>> {
-        let set: Value = env_get(self.env()?, set_name)?;
+        let set: Value = env_get(self.lua, self.env()?, set_name.as_bytes())?;
         let set = match set {
             Value::Nil => return Ok(Vec::new()),
             Value::Table(t) => t,
@@ -63,26 +63,30 @@ impl Lowerer<'_> {
             let bytes = key_string.as_bytes().to_vec();
             if !matches!(value, Value::Boolean(true)) {
                 return Err(Error::at(
-                    format!("{set_name}.{}", String::from_utf8_lossy(&bytes)),
+                    format!("{set_name}.{}", crate::message_text::from_bytes(&bytes)),
                     format!("a set's value must be true, got {}", describe(&value)),
                 ));
             }
             let id = self.interner.intern(&bytes);
             names.push((bytes, id));
         }
-        names.sort();
+        // The keys of a table are distinct: the unstable sort gives the stable one's order.
+        names.sort_unstable();
         Ok(names)
     }
 
-    fn declared_table(&mut self, set_name: &str, name: &str) -> Result<(Table, String)> {
+    /// The table env names `name`, declared in `set_name`, and its path for messages.
+    fn declared_table(&mut self, set_name: &str, name: StrId) -> Result<(Table, String)> {
+        let bytes = self.interner.shared_bytes(name);
+        let name = self.name_text(name);
         let path = format!("{set_name}.{name}");
-        if is_keyword(name) {
+        if is_keyword(&name) {
             return Err(Error::at(
                 path,
                 format!("'{name}' is a keyword and cannot be declared"),
             ));
         }
-        let t: Value = env_get(self.env()?, name)?;
+        let t: Value = env_get(self.lua, self.env()?, &bytes)?;
         match t {
             Value::Nil => Err(Error::at(path, format!("no table named '{name}'"))),
             Value::Table(t) => Ok((t, path)),
@@ -96,7 +100,7 @@ impl Lowerer<'_> {
     /// Reads the fluent `name`; its effect axioms for the actions `actions` (id, name).
     fn read_fluent(&mut self, name: StrId, actions: &[(u32, Vec<u8>)]) -> Result<u32> {
         let text = self.name_text(name);
-        let (t, path) = self.declared_table("D_fluents", &text)?;
+        let (t, path) = self.declared_table("D_fluents", name)?;
         let arity_value = raw_field(&t, "arity")?;
         let arity = match integer_value(&arity_value) {
             Some(a) if (0..=MAX_NESTING as i64).contains(&a) => a as usize,
@@ -144,7 +148,7 @@ impl Lowerer<'_> {
                         path,
                         format!(
                             "effect axiom '{}' is not a function ({})",
-                            String::from_utf8_lossy(action_name),
+                            crate::message_text::from_bytes(action_name),
                             describe(&other)
                         ),
                     ))
@@ -169,7 +173,7 @@ impl Lowerer<'_> {
 
     fn read_action(&mut self, name: StrId, id: u32) -> Result<()> {
         let text = self.name_text(name);
-        let (t, path) = self.declared_table("D_act", &text)?;
+        let (t, path) = self.declared_table("D_act", name)?;
         if RESERVED_FIELDS.contains(&text.as_str()) {
             return Err(Error::at(
                 path,
@@ -206,8 +210,7 @@ impl Lowerer<'_> {
 
     /// Reads a procedure's declaration; returns its body table and path.
     fn read_proc(&mut self, name: StrId, id: u32) -> Result<(Value, String, Vec<StrId>)> {
-        let text = self.name_text(name);
-        let (t, path) = self.declared_table("D_proc", &text)?;
+        let (t, path) = self.declared_table("D_proc", name)?;
         let params_path = format!("{path}[1]");
         let params_table = raw(&t, 1)?;
         if params_table.is_nil() {
@@ -251,10 +254,10 @@ impl Lowerer<'_> {
             for (bytes, id) in &names {
                 if let Some(other) = self.kinds.get(id) {
                     return Err(Error::at(
-                        format!("{set_name}.{}", String::from_utf8_lossy(bytes)),
+                        format!("{set_name}.{}", crate::message_text::from_bytes(bytes)),
                         format!(
                             "'{}' is declared twice (also a {other})",
-                            String::from_utf8_lossy(bytes)
+                            crate::message_text::from_bytes(bytes)
                         ),
                     ));
                 }
@@ -293,7 +296,7 @@ impl Lowerer<'_> {
 
     /// Whether `name` is in the set `set_name` of env (Lazy mode).
     fn set_has(&self, set_name: &str, name: StrId) -> Result<bool> {
-        let set: Value = env_get(self.env()?, set_name)?;
+        let set: Value = env_get(self.lua, self.env()?, set_name.as_bytes())?;
         let set = match set {
             Value::Nil => return Ok(false),
             Value::Table(t) => t,
@@ -365,7 +368,7 @@ impl Lowerer<'_> {
                     ("D_act", "action"),
                     ("D_proc", "proc"),
                 ] {
-                    let set: Value = env_get(self.env()?, set_name)?;
+                    let set: Value = env_get(self.lua, self.env()?, set_name.as_bytes())?;
                     if let Value::Table(set) = set {
                         let key = self
                             .lua

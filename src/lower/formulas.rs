@@ -64,7 +64,7 @@ impl Lowerer<'_> {
             part_scope = part_scope.binding(&newly);
         }
         self.in_progress.remove(&p);
-        bound.sort();
+        bound.sort_unstable();
         bound.dedup();
         let id = self.program.push_formula(Formula::And(parts.into()), path);
         let result: Lowered = (id, Rc::from(bound));
@@ -133,7 +133,7 @@ impl Lowerer<'_> {
             .iter()
             .map(|n| self.interner.bytes(*n))
             .min()
-            .map(|b| String::from_utf8_lossy(b).into_owned())
+            .map(crate::message_text::from_bytes)
     }
 
     fn require_bound(&self, newly: &[StrId], path: &str, why: &str) -> Result<()> {
@@ -189,7 +189,7 @@ impl Lowerer<'_> {
             ));
         };
         let head = head_string.as_bytes().to_vec();
-        let head_text = String::from_utf8_lossy(&head).into_owned();
+        let head_text = crate::message_text::from_bytes(&head);
         let sub = |i: usize| format!("{path}[{i}]");
         let no_binding: Rc<[StrId]> = Rc::from([]);
         let (formula, bound): (Formula, Rc<[StrId]>) = match head_text.as_str() {
@@ -206,7 +206,7 @@ impl Lowerer<'_> {
                         bound.extend(newly.iter().copied());
                         part_scope = part_scope.binding(&newly);
                     }
-                    bound.sort();
+                    bound.sort_unstable();
                     bound.dedup();
                     (Formula::And(parts.into()), Rc::from(bound))
                 } else {
@@ -218,10 +218,15 @@ impl Lowerer<'_> {
                             None => bound = Some(newly),
                             Some(first) if **first == *newly => {}
                             Some(first) => {
+                                // In byte order, as the reference sorts names.
                                 let show = |names: &[StrId]| {
-                                    let mut texts: Vec<String> =
-                                        names.iter().map(|n| self.name_text(*n)).collect();
-                                    texts.sort();
+                                    let mut sorted: Vec<&[u8]> =
+                                        names.iter().map(|n| self.interner.bytes(*n)).collect();
+                                    sorted.sort_unstable();
+                                    let texts: Vec<String> = sorted
+                                        .into_iter()
+                                        .map(crate::message_text::from_bytes)
+                                        .collect();
                                     texts.join(", ")
                                 };
                                 return Err(Error::at(
@@ -327,13 +332,12 @@ impl Lowerer<'_> {
                         ));
                     }
                 }
-                let mut outer: Vec<String> = newly
+                let outer: Vec<StrId> = newly
                     .iter()
+                    .copied()
                     .filter(|n| !vars.contains(n))
-                    .map(|n| self.name_text(*n))
                     .collect();
-                outer.sort();
-                if let Some(name) = outer.first() {
+                if let Some(name) = self.first_name(&outer) {
                     return Err(Error::at(
                         path,
                         format!(
@@ -430,7 +434,7 @@ impl Lowerer<'_> {
                         }
                     }
                 }
-                bound.sort();
+                bound.sort_unstable();
                 bound.dedup();
                 (
                     Formula::Atom {

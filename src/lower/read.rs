@@ -39,7 +39,7 @@ pub(super) fn show_value(v: &Value) -> String {
         Value::Integer(i) => crate::lua_number::integer_text(*i),
         Value::Number(f) => crate::lua_number::float_text(*f),
         Value::Boolean(b) => b.to_string(),
-        Value::String(s) => s.to_string_lossy(),
+        Value::String(s) => crate::message_text::from_bytes(&s.as_bytes()),
         other => describe(other).to_string(),
     }
 }
@@ -124,10 +124,12 @@ pub(super) fn raw_pairs(t: &Table) -> Result<Vec<(Value, Value)>> {
     Ok(pairs)
 }
 
-/// `env[name]`, with ordinary indexing (SPEC §15 rule 1).
-pub(super) fn env_get(env: &Table, name: &str) -> Result<Value> {
-    let value: Value = env.get(name).map_err(host)?;
-    read_log::note(|| Read::Env(name.to_string(), value.clone()));
+/// `env[name]`, with ordinary indexing (SPEC §15 rule 1); `name` is a Lua string's bytes,
+/// which need not be UTF-8.
+pub(super) fn env_get(lua: &Lua, env: &Table, name: &[u8]) -> Result<Value> {
+    let key = lua.create_string(name).map_err(host)?;
+    let value: Value = env.get(key).map_err(host)?;
+    read_log::note(|| Read::Env(name.to_vec(), value.clone()));
     Ok(value)
 }
 

@@ -133,7 +133,7 @@ impl Lowerer<'_> {
             Value::String(s) => s.as_bytes().to_vec(),
             _ => Vec::new(),
         };
-        let head_text = String::from_utf8_lossy(&head).into_owned();
+        let head_text = crate::message_text::from_bytes(&head);
         let sub = |i: usize| format!("{path}[{i}]");
         let stmt = match head_text.as_str() {
             "?" => {
