@@ -9,7 +9,8 @@
 #     hostile-input suite (on both backends) again under embedded Lua 5.1 and LuaJIT builds (the memory-limit sweep
 #     of random cases under Lua 5.1 only: it is reported as skipped under LuaJIT,
 #     docs/luajit-memory-limit.md).
-#  3. The loadable module built for each stock host (scripts/build-module.sh), and the compat
+#  3. The loadable module built for each stock host (scripts/build-module.sh), its stripped
+#     size checked against the measurement issue's 1 MiB, and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit (also
 #     with every check inside a coroutine), and on native under luajit -joff.
 #  4. examples/control_loop.lua on each stock host, on both backends, against its expected
@@ -86,6 +87,19 @@ skipped+=("native_memory's reference loop under embedded LuaJIT (the same crash)
 for host in lua51 lua54 luajit; do
   section "build the module for $host"
   bash scripts/build-module.sh "$host"
+done
+
+# The measurement issue's size goal: each stripped module under 1 MiB. The size depends on
+# the code and the toolchain only, not on the machine's speed, so it is checked here, where
+# the change that crosses the limit is made, and not left to a bench run.
+section "module sizes (each stripped golog.so under 1 MiB, 1048576 bytes)"
+for host in lua51 lua54 luajit; do
+  size=$(stat -c %s "target/modules/$host/golog.so")
+  if [ "$size" -ge 1048576 ]; then
+    echo "test-all: target/modules/$host/golog.so is $size bytes, not under 1 MiB (1048576)" >&2
+    exit 1
+  fi
+  echo "target/modules/$host/golog.so: $size bytes, $((1048576 - size)) under 1 MiB"
 done
 
 for impl in reference native; do
