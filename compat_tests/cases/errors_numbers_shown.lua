@@ -8,6 +8,8 @@
 --    arguments ("atom[2][<n>]", §10), and the arguments of an action whose Poss or effect
 --    axiom raised ("a.Poss(<n>)", "f.a(<n>)", §11). Every expected text is the host's own
 --    `tostring`, so each check reads the same on Lua 5.1, 5.4 and LuaJIT.
+--  * A NaN where an integer is expected (an arity, opts.max_steps) is written by `tostring`
+--    too, as the reference does: nan or -nan, not "NaN".
 --  * The numbers: integral floats at 1e15 and past 2^53 and 2^63, a large fraction, and
 --    a value of few digits as a control. Only the integral ones past the arity are keys
 --    that an atom's arguments may not hold.
@@ -51,5 +53,16 @@ for _, n in ipairs(numbers) do
   checks[#checks + 1] = {"do", program = {{"a", {n}}, {"?", {"f", {1}}}}, opts = domain(function(E)
     E.f.a = function() error("nor", 0) end
   end), error = {"f.a(" .. text .. "): ", "nor"}}
+end
+-- NaN as a number where an integer is expected: `tostring`'s nan or -nan (the C library's
+-- text, with the sign bit on Lua 5.1 and 5.4), not a description.
+local nan = 0 / 0
+for _, n in ipairs{nan, -nan} do
+  checks[#checks + 1] = {"do", program = {}, opts = domain(function(E)
+    E.f.arity = n
+  end), error = {"D_fluents.f", "got " .. tostring(n)}}
+  local opts = domain()
+  opts.max_steps = n
+  checks[#checks + 1] = {"do", program = {{"a"}}, opts = opts, error = {"opts.max_steps", "got " .. tostring(n)}}
 end
 return checks

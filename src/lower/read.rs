@@ -69,7 +69,8 @@ pub(super) fn integer_value(v: &Value) -> Option<i64> {
 
 pub(super) fn show_number_or_type(v: &Value) -> String {
     match v {
-        Value::Integer(_) | Value::Number(_) if describe(v) == "number" => show_value(v),
+        // NaN too: `tostring` writes it as the C library does (`nan`, `-nan`).
+        Value::Integer(_) | Value::Number(_) => show_value(v),
         other => describe(other).to_string(),
     }
 }
