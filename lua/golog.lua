@@ -1567,7 +1567,9 @@ local function has_fval_impl(atom, s, opts)
   if not decl then raise_at("atom[1]", "unknown fluent '%s' (not in D_fluents)", name) end
   local k = decl.arity
   local args, free = {}, 0
-  local args_table = len == 2 and rawget(atom, 2) or nil
+  -- Not `len == 2 and rawget(atom, 2) or nil`, which reads a `false` argument list as no list.
+  local args_table = nil
+  if len == 2 then args_table = rawget(atom, 2) end
   if args_table ~= nil and type(args_table) ~= "table" then
     raise_at("atom[2]", "arguments must be a list, got %s", describe(args_table))
   end

@@ -8,7 +8,7 @@
 --  * §6: a call's number of arguments must equal the parameters' (static, naming the call's
 --    place program[1]).
 --  * §4/§7: an atom {F, {t1..tk}} must have k = F's arity; {F} only for arity 0.
---  * §10: has_fval's atom is {F, {t1..tk}}: a non-table atom or argument list, a keyword or a
+--  * §10: has_fval's atom is {F, {t1..tk}}: a non-table atom or argument list (false too), a keyword or a
 --    number as F are errors; holds(nil) is no formula.
 --  * §10/rule 24: holds and has_fval check their own formula/atom the same way.
 require "golog"
@@ -51,6 +51,9 @@ return {
   {"has_fval", atom = {"f", {nil}}, value = {{1}}},
   {"do", program = {{"?", {"f", 1}}}, error = {"program[1][2]"}},
   {"has_fval", atom = {"f", 5}, error = {}},
+  -- false is no list either (not a missing list, which leaves every argument free).
+  {"has_fval", atom = {"f", false}, error = {"atom[2]", "arguments must be a list, got boolean"}},
+  {"has_fval", atom = {"p", false}, error = {"atom[2]", "arguments must be a list, got boolean"}},
   {"has_fval", atom = "f", error = {}},
   {"has_fval", atom = {"and", {}}, error = {}},
   {"has_fval", atom = {5, {nil}}, error = {}},

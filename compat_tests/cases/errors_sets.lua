@@ -2,7 +2,8 @@
 -- two sets, keywords as names, a set that is not a table.
 -- Why:
 --  * Rule 9: a missing set is empty; otherwise every key is a string and every value exactly
---    true; anything else is a static error naming the set and the key ("zap", 42).
+--    true; anything else is a static error naming the set and the key ("zap", 42, a table
+--    or function as tostring writes it).
 --  * §2: a name may stand in one set only ("dup" in D_act and D_proc), must not be a
 --    keyword of §8 or §7 (if, while, ?, some, and, =): errors containing the name.
 --  * A set that is not a table is an error naming it.
@@ -11,6 +12,7 @@ require "golog"
 -- A small valid domain, built afresh in an env table for each check, so that a check can
 -- break one declaration without breaking the others (opts.env, §2 and §9).
 local function yes() return true end
+local table_key = {}
 local function domain(modify)
   local E = {
     D_fluents = {p = true, f = true},
@@ -33,6 +35,11 @@ return {
   {"do", program = {}, opts = domain(function(E) E.D_fluents.zap = false end), error = {"D_fluents", "zap"}},
   {"do", program = {}, opts = domain(function(E) E.D_act[42] = true end), error = {"D_act", "42"}},
   {"do", program = {}, opts = domain(function(E) E.D_proc[1] = "proc_ok" end), error = {"D_proc"}},
+  -- A table or function key is written as tostring writes it: its type and address.
+  {"do", program = {}, opts = domain(function(E) E.D_act[table_key] = true end),
+    error = {"D_act[" .. tostring(table_key) .. "]:"}},
+  {"do", program = {}, opts = domain(function(E) E.D_fluents[yes] = true end),
+    error = {"D_fluents[" .. tostring(yes) .. "]:"}},
   {"do", program = {}, opts = domain(function(E) E.D_proc.dup = true; E.D_act.dup = true; E.dup = {Poss = yes} end),
     error = {"dup"}},
   {"do", program = {}, opts = domain(function(E) E.D_fluents.dup2 = true; E.D_act.dup2 = true

@@ -33,14 +33,16 @@ pub fn describe(v: &Value) -> &'static str {
     }
 }
 
-/// Lua's `tostring` of a key or number, for messages.
+/// Lua's `tostring` of a key or number, for messages: a table, function, thread or userdata
+/// as its type and address (`table: 0x55d0c8a3e2f0`; a `__tostring` or `__name` is not
+/// consulted, COMPATIBILITY.md item 15).
 pub(super) fn show_value(v: &Value) -> String {
     match v {
         Value::Integer(i) => crate::lua_number::integer_text(*i),
         Value::Number(f) => crate::lua_number::float_text(*f),
         Value::Boolean(b) => b.to_string(),
         Value::String(s) => crate::message_text::from_bytes(&s.as_bytes()),
-        other => describe(other).to_string(),
+        other => format!("{}: {:p}", describe(other), other.to_pointer()),
     }
 }
 
