@@ -1403,7 +1403,8 @@ local function read_opts(opts, fname, n)
         raise_at("opts." .. field, "must be an integer >= 0, got %s",
           type(v) == "number" and tostring(v) or describe(v))
       end
-      result[field] = math_floor(v)
+      -- + 0: -0.0 (an integer >= 0) is the limit 0, and its messages say 0, not -0.
+      result[field] = math_floor(v) + 0
     end
   end
   return result

@@ -9,6 +9,8 @@
 --    the actions of s never count.
 --  * Rule 26 / item 12: max_depth is an integer >= 0; 0 allows no procedure call at all,
 --    raising "max_depth (0) exceeded" at the first call; sequential calls do not accumulate.
+--  * -0.0 is an integer >= 0, the limit 0, written "0" in the message on every host (not
+--    tostring's "-0" of Lua 5.1 and LuaJIT).
 --  * holds and has_fval take opts too (rule 24): a non-table opts is an error.
 require "golog"
 
@@ -42,6 +44,8 @@ return {
   {"do", program = {{"a"}, {"a"}}, opts = {max_steps = 1.0}, error = {"max_steps (1) exhausted"}},
   {"do", program = {{"?", true}}, opts = {max_steps = 0}, trace = "", failure = false},
   {"do", program = {{"a"}}, opts = {max_steps = 0}, error = {"max_steps (0) exhausted"}},
+  -- -0.0 is the integer 0 (-0.0 >= 0), and the message says 0, not -0.
+  {"do", program = {{"a"}}, opts = {max_steps = -0.0}, error = {"max_steps (0) exhausted"}},
   {"do", program = {{"never"}}, opts = {max_steps = 1}, trace = "", failure = true},
   {"do", program = {{"#", {"never"}, {"a"}}}, opts = {max_steps = 1}, error = {"max_steps (1) exhausted"}},
   {"do", program = {{"#", {"never"}, {"a"}}}, opts = {max_steps = 2}, trace = "a", failure = false},
@@ -51,6 +55,7 @@ return {
   {"do", program = {{"a"}}, opts = {max_depth = "2"}, error = {"max_depth"}},
   {"do", program = {{"a"}}, opts = {max_depth = 0}, trace = "a", failure = false},
   {"do", program = {{"proc_one", {1}}}, opts = {max_depth = 0}, error = {"max_depth (0) exceeded"}},
+  {"do", program = {{"proc_one", {1}}}, opts = {max_depth = -0.0}, error = {"max_depth (0) exceeded"}},
   {"do", program = {{"proc_one", {1}}, {"proc_one", {2}}, {"proc_one", {3}}}, opts = {max_depth = 1},
     trace = "act(1) act(2) act(3)", failure = false},
   {"do", program = {{"proc_one", {1}}}, opts = {max_depth = 1.0}, trace = "act(1)", failure = false},
