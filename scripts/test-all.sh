@@ -12,7 +12,9 @@
 #  3. The loadable module built for each stock host (scripts/build-module.sh), its stripped
 #     size checked against the measurement issue's 1 MiB, and the compat
 #     corpus run on the reference and on native under stock lua5.1, lua5.4 and luajit (also
-#     with every check inside a coroutine), and on native under luajit -joff.
+#     with every check inside a coroutine), and on native under luajit -joff; then 80 000
+#     random calls, mostly malformed, on both backends under each stock host, whose outputs
+#     must be the same line for line (compat_tests/run-random.sh).
 #  4. examples/control_loop.lua on each stock host, on both backends, against its expected
 #     output; the scripts of tests/stock/ (which need the debug library) likewise; `luarocks
 #     make` into a scratch tree, and the installed module loaded from it.
@@ -110,6 +112,11 @@ for impl in reference native; do
   section "compat corpus: $impl on stock interpreters, inside a coroutine"
   bash compat_tests/run-stock.sh "$impl" --in-coroutine
 done
+
+# Random calls, mostly malformed, on both backends under each stock host: every message and
+# result of native must be the reference's, byte for byte (compat_tests/README.md).
+section "random calls: native against the reference on stock interpreters"
+bash compat_tests/run-random.sh
 
 # With LuaJIT's JIT off, native reads every value through the C API, as on Lua 5.1
 # (api.lua's snapshot declines); with it on, large ones through a Lua loop.
