@@ -7,13 +7,15 @@
 --
 -- In: the backend (as run.lua loads it), a seed, the number of calls. Out: COUNT lines
 -- `<i> <kind> <result>` on stdout, where kind is ok (Do: the situation and failure), sol (the
--- first executions of solutions), holds, fval (has_fval) or err (the message). Addresses
+-- first executions of solutions), holds, fval (has_fval), Retract, Member, Set or err (the
+-- message). Addresses
 -- (`table: 0x...`, LuaJIT's `builtin#N`) are written as ADDR, since the two backends run in
 -- two processes. With DUMP=<i> in the environment, call i's inputs go to stderr.
 --
 -- The inputs are drawn from one small domain (fluents f/1, g/2, p/0, actions a and b,
--- procedure proc_p), broken in one place one time in ten (an arity, an initially, a Poss,
--- a set key, an effect axiom, a procedure table), and a program, formula or atom built from
+-- procedure proc_p), broken in one place about one time in two (an arity, an initially, a
+-- Poss, a set key, an effect axiom, a procedure table, an axiom that gives junk), and a
+-- program, formula or atom built from
 -- the SPEC's statements and formulas with junk in any place: numbers at the edges of their
 -- text (1e15, 2^53, -0.0, inf, NaN), strings that are not UTF-8, keywords, tables,
 -- functions, booleans. The generator is its own (Park and Miller's), the same on every
@@ -144,7 +146,7 @@ local function domain()
     proc_p = {{"X"}, {{"a", {"X"}}}},
   }
   E.f.a = function(x, _, prev) prev[#prev + 1] = {x}; return prev end
-  local r = rnd(20)
+  local r = rnd(30)
   if r == 1 then E.f.arity = junk(0) end
   if r == 2 then E.f.initially = junk(0) end
   if r == 3 then E.g.initially = {junk(0)} end
@@ -158,6 +160,20 @@ local function domain()
   if r == 9 then local at = atom(0); E.a.Poss = function() return golog.has_fval(at, nil) end end
   if r == 10 then local fo = formula(0); E.a.Poss = function() return golog.holds(fo, nil) end end
   if r == 11 then E.p.initially = junk(0) end
+  -- Axioms that give junk: values are checked when produced (SPEC §15 rule 21).
+  if r == 12 then local v = junk(0); E.f.a = function() return v end end
+  if r == 13 then local v = junk(0); E.f.initially = function() return v end end
+  if r == 14 then
+    local v = junk(1)
+    E.g.a = function(x, _, prev) prev[#prev + 1] = {x, v}; return prev end
+  end
+  if r == 15 then local v = junk(0); E.a.Poss = function() return v end end
+  if r == 16 then
+    local v = junk(1)
+    E.f.a = function(_, _, prev) return golog.Retract(v, prev) end
+  end
+  if r == 17 then E.D_fluents.q = true end
+  if r == 18 then local v = junk(0); E.p.a = function() return v end end
   return E, r
 end
 
@@ -178,6 +194,10 @@ local function show(v)
   return "{" .. table.concat(parts, ",") .. "}"
 end
 
+local function without_addresses(text)
+  return (text:gsub("0x%x+", "ADDR"):gsub("builtin#%d+", "ADDR"))
+end
+
 local dump = tonumber(os.getenv("DUMP") or "")
 local function inputs(n, what, ...)
   if dump ~= n then return end
@@ -189,15 +209,34 @@ end
 for n = 1, count do
   local E, broken = domain()
   local prog = program(0)
-  inputs(n, "domain broken by rule", broken <= 11 and broken or "none")
+  inputs(n, "domain broken by rule", broken <= 18 and broken or "none")
   -- A search that never ends (star of an action whose successor is never possible) is
   -- stopped by max_steps, unless that is the junk under test.
   local opts = {env = E, max_steps = 300}
   if rnd(15) == 1 then opts.max_steps = junk(0) end
   if rnd(15) == 1 then opts.max_depth = junk(0) end
   local line
-  local mode = rnd(5)
-  if mode == 1 then
+  local mode = rnd(6)
+  if mode == 6 then
+    -- The list helpers on junk (SPEC §10, §15 rule 30).
+    local helper, v, list = pick{"Retract", "Member", "Set"}, junk(0), junk(0)
+    inputs(n, helper, v, list)
+    local ok, res
+    if helper == "Set" then
+      ok, res = pcall(golog.Set, type(list) == "table" and list or {v})
+      if ok then
+        local keys = {}
+        -- Sorted as text without addresses, which differ between the processes.
+        for k in next, res do keys[#keys + 1] = without_addresses(show(k)) end
+        table.sort(keys)
+        res = "{" .. table.concat(keys, ",") .. "}"
+      end
+    else
+      ok, res = pcall(golog[helper], v, list)
+      if ok then res = show(res) end
+    end
+    line = ok and (helper .. " " .. tostring(res)) or ("err " .. tostring(res))
+  elseif mode == 1 then
     local s = situation()
     inputs(n, "solutions", prog, s, opts.max_steps, opts.max_depth)
     local ok, res = pcall(function()
@@ -225,6 +264,5 @@ for n = 1, count do
     local ok, res, failure = pcall(golog.Do, prog, s, opts)
     line = ok and ("ok " .. show(res) .. " " .. tostring(failure)) or ("err " .. tostring(res))
   end
-  line = line:gsub("0x%x+", "ADDR"):gsub("builtin#%d+", "ADDR")
-  print(n .. " " .. line)
+  print(n .. " " .. without_addresses(line))
 end
