@@ -174,6 +174,17 @@ local function domain()
   end
   if r == 17 then E.D_fluents.q = true end
   if r == 18 then local v = junk(0); E.p.a = function() return v end end
+  -- Names the junk's strings also use: keywords, "", "1", bytes that are not UTF-8.
+  if r == 19 or r == 20 then
+    local name = pick{"\255", "", "if", "1", "nil", "x", "?", "X"}
+    E.D_fluents[name] = true
+    E[name] = {arity = rnd(3) - 1, initially = pick{{}, {{1}}, {{1, 2}}, true, {{"x"}}}}
+  end
+  if r == 21 or r == 22 then
+    local name = pick{"\255", "", "pi", "1", "nil", "x", "X", "proc_p"}
+    E.D_act[name] = true
+    E[name] = {Poss = function() return true end}
+  end
   return E, r
 end
 
@@ -209,7 +220,7 @@ end
 for n = 1, count do
   local E, broken = domain()
   local prog = program(0)
-  inputs(n, "domain broken by rule", broken <= 18 and broken or "none")
+  inputs(n, "domain broken by rule", broken <= 22 and broken or "none")
   -- A search that never ends (star of an action whose successor is never possible) is
   -- stopped by max_steps, unless that is the junk under test.
   local opts = {env = E, max_steps = 300}
