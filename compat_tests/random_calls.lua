@@ -3,7 +3,10 @@
 -- host and compares the lines, so every message of the native backend is checked against
 -- the reference's, byte for byte, on inputs no case file thought of.
 --
---   lua compat_tests/random_calls.lua --impl reference|native SEED COUNT
+--   lua compat_tests/random_calls.lua --impl reference|native [--in-coroutine] SEED COUNT
+--
+-- With --in-coroutine every call is made inside a coroutine, where the reference runs each
+-- call as a coroutine of its own (COMPATIBILITY item 25): its messages must not change.
 --
 -- In: the backend (as run.lua loads it), a seed, the number of calls. Out: COUNT lines
 -- `<i> <kind> <result>` on stdout, where kind is ok (Do: the situation and failure), sol (the
@@ -22,15 +25,16 @@
 -- host; every axiom's inputs are drawn when its domain is, not when it runs, since the two
 -- backends may call axioms a different number of times (SPEC §12).
 
-local impl, seed, count
+local impl, seed, count, in_coroutine
 local i = 1
 while arg[i] do
   if arg[i] == "--impl" then impl = arg[i + 1]; i = i + 2
+  elseif arg[i] == "--in-coroutine" then in_coroutine = true; i = i + 1
   elseif not seed then seed = tonumber(arg[i]); i = i + 1
   else count = tonumber(arg[i]); i = i + 1 end
 end
 if (impl ~= "reference" and impl ~= "native") or not seed or not count then
-  io.stderr:write("usage: lua compat_tests/random_calls.lua --impl reference|native SEED COUNT\n")
+  io.stderr:write("usage: lua compat_tests/random_calls.lua --impl reference|native [--in-coroutine] SEED COUNT\n")
   os.exit(2)
 end
 
@@ -217,7 +221,7 @@ local function inputs(n, what, ...)
   io.stderr:write(table.concat(parts, " "), "\n")
 end
 
-for n = 1, count do
+local function call(n)
   local E, broken = domain()
   local prog = program(0)
   inputs(n, "domain broken by rule", broken <= 22 and broken or "none")
@@ -276,4 +280,15 @@ for n = 1, count do
     line = ok and ("ok " .. show(res) .. " " .. tostring(failure)) or ("err " .. tostring(res))
   end
   print(n .. " " .. without_addresses(line))
+end
+
+for n = 1, count do
+  if in_coroutine then
+    local co = coroutine.create(call)
+    local ok, err = coroutine.resume(co, n)
+    if not ok then error(err, 0) end
+    if coroutine.status(co) ~= "dead" then error("call " .. n .. ": a yield escaped a golog call", 0) end
+  else
+    call(n)
+  end
 end

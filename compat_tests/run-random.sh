@@ -5,7 +5,9 @@
 #
 #   compat_tests/run-random.sh [SEEDS [COUNT]]    # default: seeds 1 to 20, 4000 calls each
 #
-# SEEDS is a list of numbers ("1 2 3") and COUNT the calls per seed. The native backend is
+# SEEDS is a list of numbers ("1 2 3") and COUNT the calls per seed. Each odd seed's calls
+# are made inside a coroutine (random_calls.lua --in-coroutine), where the reference runs
+# each call as a coroutine of its own. The native backend is
 # target/modules/<host>/golog.so (scripts/build-module.sh). Prints, per host, the calls made
 # and how many ended in each way (so that a generator that only made errors would show);
 # on a difference, the first differing lines of both backends and the command that prints
@@ -34,8 +36,11 @@ for lua in lua5.1 lua5.4 luajit; do
   calls=0
   : >"$out/all"
   for seed in $seeds; do
+    where=""
+    [ $((seed % 2)) -eq 1 ] && where="--in-coroutine"
     for impl in reference native; do
-      timeout 300 "$lua" compat_tests/random_calls.lua --impl "$impl" "$seed" "$count" \
+      # shellcheck disable=SC2086 # $where is one word or none
+      timeout 300 "$lua" compat_tests/random_calls.lua --impl "$impl" $where "$seed" "$count" \
         >"$out/$impl" 2>"$out/$impl.err"
       lines=$(wc -l <"$out/$impl")
       if [ "$lines" -ne "$count" ]; then
@@ -49,7 +54,7 @@ for lua in lua5.1 lua5.4 luajit; do
       first=$(diff "$out/reference" "$out/native" | sed -n 's/^\([0-9]*\).*/\1/p' | head -n 1)
       echo "== $lua: FAILED: seed $seed, call $first differs (reference <, native >):"
       diff "$out/reference" "$out/native" | head -n 6 | cut -c 1-400
-      echo "   its inputs: DUMP=$first $lua compat_tests/random_calls.lua --impl reference $seed $first >/dev/null"
+      echo "   its inputs: DUMP=$first $lua compat_tests/random_calls.lua --impl reference $where $seed $first >/dev/null"
       status=1
       continue 2
     fi
