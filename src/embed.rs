@@ -30,7 +30,9 @@ pub struct Golog {
     do_function: mlua::Function,
 }
 
-/// An argument of an action, as the domain gave it.
+/// An argument of an action, as the domain gave it. A string that is not UTF-8 (a domain
+/// written in Latin-1) is read with U+FFFD in place of each bad sequence, here and in
+/// [`Action::name`]; the Lua API hands the bytes over as they are.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Arg {
     Str(String),
@@ -111,7 +113,7 @@ impl Golog {
         let mut actions = Vec::new();
         for action in situation.sequence_values::<Table>() {
             let action = action?;
-            let name: String = action.raw_get(1)?;
+            let name = action.raw_get::<mlua::LuaString>(1)?.to_string_lossy();
             let arg_table: Table = action.raw_get(2)?;
             let mut args = Vec::new();
             for value in arg_table.sequence_values::<Value>() {
@@ -191,6 +193,29 @@ mod tests {
                 .eval()?;
             assert_eq!(execution.to_string(), wanted, "{number}");
         }
+        Ok(())
+    }
+
+    /// Names and string arguments that are not UTF-8 come back with U+FFFD in place of each
+    /// bad byte (`Arg`'s documentation), not as an error.
+    #[test]
+    fn a_name_that_is_not_utf8_is_read_lossily() -> mlua::Result<()> {
+        let golog = Golog::new()?;
+        golog.load_domain(
+            "D_fluents = Set{}\nD_act = Set{'s\\233rvir'}\nD_proc = Set{}\n\
+             _G['s\\233rvir'] = {Poss = function() return true end}",
+            "latin1",
+        )?;
+        let execution = golog.run(r#"{{"s\233rvir", {"\233t\233", 1}}}"#)?;
+        assert_eq!(execution.actions.len(), 1);
+        assert_eq!(execution.actions[0].name, "s\u{FFFD}rvir");
+        assert_eq!(
+            execution.actions[0].args,
+            vec![
+                super::Arg::Str("\u{FFFD}t\u{FFFD}".to_string()),
+                super::Arg::Int(1)
+            ]
+        );
         Ok(())
     }
 }

@@ -134,3 +134,37 @@ fn bad_arguments_say_what_is_wrong_and_exit_non_zero() {
         assert!(out.stdout.is_empty(), "{args:?}");
     }
 }
+
+/// A domain whose names are not UTF-8 (Latin-1 `caf\xe9`, `s\xe9rvir`) runs on both backends,
+/// and the program prints its trace's bytes as they are; it used to fail converting the
+/// trace to a Rust `String`.
+#[test]
+fn a_domain_in_latin1_runs_and_prints_its_trace() {
+    let dir = std::env::temp_dir().join(format!("golog-cli-latin1-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    let file = dir.join("latin1.lua");
+    std::fs::write(
+        &file,
+        b"D_fluents = Set{\"caf\xe9\"}\nD_act = Set{\"s\xe9rvir\"}\nD_proc = Set{\"proc_main\"}\n\
+          _G[\"caf\xe9\"] = {arity = 1, initially = {{1}}}\n\
+          _G[\"s\xe9rvir\"] = {Poss = function(x) return x ~= \"\" end}\n\
+          proc_main = {{}, {{\"s\xe9rvir\", {\"\xe9t\xe9\"}}}}\n",
+    )
+    .expect("the domain file is written");
+    let path = file.to_str().expect("a UTF-8 temp path");
+    let expected: &[u8] = b"s\xe9rvir(\xe9t\xe9)\nfailure: false\n";
+    for backend in ["native", "reference"] {
+        let out = golog(&[path, "--run", "proc_main", "--backend", backend]);
+        assert!(
+            out.status.success(),
+            "{backend}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            out.stdout.starts_with(expected),
+            "{backend}: {:?}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -6,6 +6,7 @@
 //! time taken; with `--all`, the number of executions `golog.solutions` yields. Invariant:
 //! every error ends the program with a message on stderr and exit status 1.
 
+use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -147,8 +148,14 @@ fn run(args: &Args) -> Result<(), String> {
         let (s2, failure): (Table, bool) = do_fn
             .call((program, lua.create_table().map_err(message)?))
             .map_err(message)?;
-        let trace: String = lua.load(TRACE).call(s2).map_err(message)?;
-        println!("{trace}");
+        // The trace's bytes as they are: names need not be UTF-8 (a domain in Latin-1).
+        let trace: mlua::LuaString = lua.load(TRACE).call(s2).map_err(message)?;
+        let mut stdout = std::io::stdout().lock();
+        stdout
+            .write_all(&trace.as_bytes())
+            .and_then(|()| stdout.write_all(b"\n"))
+            .map_err(|e| format!("cannot write the trace: {e}"))?;
+        drop(stdout);
         println!("failure: {failure}");
     }
     println!("time: {:.3} ms", start.elapsed().as_secs_f64() * 1000.0);
