@@ -130,10 +130,20 @@ local function statement(d)
   if r == 12 then return {"proc_p"} end
   return junk(d)
 end
+-- Program tables are read raw (SPEC §15 rule 1): a metatable on one changes nothing.
+local hostile = {
+  __index = function() error("__index called", 0) end,
+  __len = function() return 99 end,
+  __newindex = function() error("__newindex called", 0) end,
+}
+-- The tables that get `hostile` once the program is built (table.insert on one, in the pi
+-- case above, would call its metamethods on Lua 5.4).
+local to_make_hostile = {}
 function program(d)
   if rnd(10) == 1 then return junk(d) end
   local p = {}
   for k = 1, rnd(3) do p[k] = statement(d) end
+  if rnd(12) == 1 then to_make_hostile[#to_make_hostile + 1] = p end
   return p
 end
 
@@ -149,7 +159,9 @@ local function domain()
     b = {Poss = function() return true end},
     proc_p = {{"X"}, {{"a", {"X"}}}},
   }
-  E.f.a = function(x, _, prev) prev[#prev + 1] = {x}; return prev end
+  -- Effect axioms are called F.A(a1, ..., an, prev, s) (SPEC §4) and may modify only prev
+  -- (§12); one that modified s would be outside the SPEC, where the backends may differ.
+  E.f.a = function(x, prev) prev[#prev + 1] = {x}; return prev end
   local r = rnd(30)
   if r == 1 then E.f.arity = junk(0) end
   if r == 2 then E.f.initially = junk(0) end
@@ -169,12 +181,12 @@ local function domain()
   if r == 13 then local v = junk(0); E.f.initially = function() return v end end
   if r == 14 then
     local v = junk(1)
-    E.g.a = function(x, _, prev) prev[#prev + 1] = {x, v}; return prev end
+    E.g.a = function(x, prev) prev[#prev + 1] = {x, v}; return prev end
   end
   if r == 15 then local v = junk(0); E.a.Poss = function() return v end end
   if r == 16 then
     local v = junk(1)
-    E.f.a = function(_, _, prev) return golog.Retract(v, prev) end
+    E.f.a = function(_, prev) return golog.Retract(v, prev) end
   end
   if r == 17 then E.D_fluents.q = true end
   if r == 18 then local v = junk(0); E.p.a = function() return v end end
@@ -184,6 +196,13 @@ local function domain()
     E.D_fluents[name] = true
     E[name] = {arity = rnd(3) - 1, initially = pick{{}, {{1}}, {{1, 2}}, true, {{"x"}}}}
   end
+  -- env is read with ordinary indexing (SPEC §15 rule 1): a metatable whose __index gives
+  -- junk for every name env lacks, or raises.
+  if r == 23 then
+    local v = junk(0)
+    setmetatable(E, {__index = function() return v end})
+  end
+  if r == 24 then setmetatable(E, {__index = function(_, k) error("no " .. tostring(k), 0) end}) end
   if r == 21 or r == 22 then
     local name = pick{"\255", "", "pi", "1", "nil", "x", "X", "proc_p"}
     E.D_act[name] = true
@@ -224,7 +243,11 @@ end
 local function call(n)
   local E, broken = domain()
   local prog = program(0)
-  inputs(n, "domain broken by rule", broken <= 22 and broken or "none")
+  for k = #to_make_hostile, 1, -1 do
+    setmetatable(to_make_hostile[k], hostile)
+    to_make_hostile[k] = nil
+  end
+  inputs(n, "domain broken by rule", broken <= 24 and broken or "none")
   -- A search that never ends (star of an action whose successor is never possible) is
   -- stopped by max_steps, unless that is the junk under test.
   local opts = {env = E, max_steps = 300}
