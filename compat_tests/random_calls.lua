@@ -162,7 +162,7 @@ local function domain()
   -- Effect axioms are called F.A(a1, ..., an, prev, s) (SPEC §4) and may modify only prev
   -- (§12); one that modified s would be outside the SPEC, where the backends may differ.
   E.f.a = function(x, prev) prev[#prev + 1] = {x}; return prev end
-  local r = rnd(30)
+  local r = rnd(36)
   if r == 1 then E.f.arity = junk(0) end
   if r == 2 then E.f.initially = junk(0) end
   if r == 3 then E.g.initially = {junk(0)} end
@@ -203,6 +203,15 @@ local function domain()
     setmetatable(E, {__index = function() return v end})
   end
   if r == 24 then setmetatable(E, {__index = function(_, k) error("no " .. tostring(k), 0) end}) end
+  -- Do, solutions or an iterator called from inside an axiom (SPEC §15 rule 23); holds
+  -- on the s an axiom was given, with a random formula.
+  if r == 25 then E.a.Poss = function() return golog.Do({}, {}) end end
+  if r == 26 then
+    local it = golog.solutions({{"b"}}, {}, {env = E})
+    E.a.Poss = function() return it() end
+  end
+  if r == 27 then local fo = formula(0); E.a.Poss = function(_, s) return golog.holds(fo, s) end end
+  if r == 28 then local at = atom(0); E.b.Poss = function(s) return golog.has_fval(at, s) end end
   if r == 21 or r == 22 then
     local name = pick{"\255", "", "pi", "1", "nil", "x", "X", "proc_p"}
     E.D_act[name] = true
@@ -247,7 +256,7 @@ local function call(n)
     setmetatable(to_make_hostile[k], hostile)
     to_make_hostile[k] = nil
   end
-  inputs(n, "domain broken by rule", broken <= 24 and broken or "none")
+  inputs(n, "domain broken by rule", broken <= 28 and broken or "none")
   -- A search that never ends (star of an action whose successor is never possible) is
   -- stopped by max_steps, unless that is the junk under test.
   local opts = {env = E, max_steps = 300}
@@ -279,9 +288,14 @@ local function call(n)
     inputs(n, "solutions", prog, s, opts.max_steps, opts.max_depth)
     local ok, res = pcall(function()
       local out = {}
+      local change = rnd(4) == 1 and junk(0)
       for s2 in golog.solutions(prog, s, opts) do
         out[#out + 1] = show(s2)
         if #out > 20 then break end
+        -- The iterator works on the snapshot taken by the call (SPEC §15 rule 28).
+        if change ~= false then
+          E.f.initially, E.a.Poss, E.D_act.b = change, change, nil
+        end
       end
       return table.concat(out, " | ")
     end)

@@ -233,6 +233,11 @@ end
 
 local axiom_depth = 0
 local axiom_env = nil -- the env of the Do/solutions whose axiom runs, or nil
+-- The situation table the innermost running axiom was handed, with what it stands for:
+-- { s = table, node = situation node, domain = the running call's domain }, or nil. A
+-- holds/has_fval on that very table answers in that domain (the call's snapshot, rule 28),
+-- as the native backend does.
+local axiom_situation = nil
 
 -- Nothing between the depth's increment and its decrement allocates (the axiom's one result
 -- goes into a local, not a table), except the call of pcall itself, which may need Lua's
@@ -240,14 +245,14 @@ local axiom_env = nil -- the env of the Do/solutions whose axiom runs, or nil
 -- depth raised, and `protect` below puts it back.
 -- axiom_origin: the axiom running innermost, for `protect`'s message when it yields.
 local axiom_origin = nil
-local function call_axiom(origin, env, fn, ...)
-  local saved_env, saved_origin = axiom_env, axiom_origin
+local function call_axiom(origin, env, situation, fn, ...)
+  local saved_env, saved_origin, saved_situation = axiom_env, axiom_origin, axiom_situation
   axiom_depth = axiom_depth + 1
   if env ~= nil then axiom_env = env end
-  axiom_origin = origin
+  axiom_origin, axiom_situation = origin, situation
   local ok, result = pcall(fn, ...)
   axiom_depth = axiom_depth - 1
-  axiom_env, axiom_origin = saved_env, saved_origin
+  axiom_env, axiom_origin, axiom_situation = saved_env, saved_origin, saved_situation
   if not ok then
     local text = getmetatable(result) == GologError and result.msg or safe_tostring(result)
     raise(origin .. ": " .. text)
@@ -525,7 +530,7 @@ end
 
 local function initial_value(decl, env)
   if decl.initially_fn then
-    local value = call_axiom(format_call(decl.name, "initially", {}), env, decl.initially_fn)
+    local value = call_axiom(format_call(decl.name, "initially", {}), env, nil, decl.initially_fn)
     return normalize(value, decl.arity, "fluent " .. decl.name .. ": value")
   end
   if not decl.initially_ok then error(decl.initially_value, 0) end
@@ -535,7 +540,7 @@ end
 -- The value of a fluent in the situation `node`: initially, folded through the effect axioms
 -- of the actions since S0, oldest first. Each effect axiom gets a fresh `prev` and the
 -- situation before its action, as a table built up along the fold.
-local function fluent_value(decl, node, env)
+local function fluent_value(decl, node, env, domain)
   local value = initial_value(decl, env)
   local actions = history(node)
   local before = {}
@@ -549,7 +554,8 @@ local function fluent_value(decl, node, env)
       call_args[n + 1] = copy_value(value, decl.arity)
       call_args[n + 2] = before
       local origin = format_call(decl.name, action.name, action.args)
-      local result = call_axiom(origin, env, effect, unpack(call_args, 1, n + 2))
+      local handed = { s = before, node = action.parent, domain = domain }
+      local result = call_axiom(origin, env, handed, effect, unpack(call_args, 1, n + 2))
       value = normalize(result, decl.arity,
         "fluent " .. decl.name .. ": value returned by " .. origin)
     end
@@ -1054,7 +1060,7 @@ end
 
 local function enumerate_atom(node, scope, at, on_witness)
   local decl = node.fluent
-  local value = fluent_value(decl, at.node, at.axiom_env)
+  local value = fluent_value(decl, at.node, at.axiom_env, at.domain)
   if decl.arity == 0 then
     if value then return on_witness(scope) end
     return false
@@ -1207,7 +1213,7 @@ end
 -- Where formulas are evaluated: the situation, and the env that axioms called from there
 -- make the default of holds/has_fval inside them (SPEC §15 rule 24).
 function Machine:at()
-  return { node = self.node, axiom_env = self.env }
+  return { node = self.node, axiom_env = self.env, domain = self.domain }
 end
 
 function Machine:push_choice(choice)
@@ -1268,7 +1274,8 @@ function Machine:run_statement(node, scope)
     local call_args = {}
     for i = 1, n do call_args[i] = args[i] end
     call_args[n + 1] = self.path
-    local possible = call_axiom(format_call(node.name, "Poss", args), self.env, decl.poss,
+    local handed = { s = self.path, node = self.node, domain = self.domain }
+    local possible = call_axiom(format_call(node.name, "Poss", args), self.env, handed, decl.poss,
       unpack(call_args, 1, n + 1))
     if not possible then return false end
     self.node = extend(self.node, node.name, args)
@@ -1540,15 +1547,27 @@ local function helper_env(opts, fname)
   return axiom_env or GLOBALS
 end
 
+-- The domain and node a helper answers in: for the situation table a running axiom was
+-- handed, asked about in its call's env, that call's domain (its snapshot, rule 28) and the
+-- node the table stands for; otherwise the declarations env holds now, read as they are
+-- named, and `s` read into a new node.
+local function helper_situation(s, env)
+  local handed = axiom_situation
+  if handed and s ~= nil and rawequal(s, handed.s) and rawequal(env, handed.domain.env) then
+    return handed.domain, handed.node
+  end
+  local domain = lazy_domain(env)
+  return domain, read_situation(s, domain, "s")
+end
+
 local function holds_impl(f, s, opts)
   if f == nil then raise("bad argument #1 to 'holds' (formula expected, got nil)") end
   check_arg(s, 2, "holds", true, "table or nil")
-  local domain = lazy_domain(helper_env(opts, "holds"))
-  local node = read_situation(s, domain, "s")
+  local domain, node = helper_situation(s, helper_env(opts, "holds"))
   local formula = new_lowerer(domain):condition(f, new_context({}), "formula", 1)
   -- Axioms called from here leave the default env of nested holds/has_fval as it is: only
   -- Do and solutions set it (COMPATIBILITY.md item 18).
-  return holds_once(formula, {}, { node = node, axiom_env = nil }) and true or false
+  return holds_once(formula, {}, { node = node, axiom_env = nil, domain = domain }) and true or false
 end
 
 M.holds = public(holds_impl)
@@ -1558,9 +1577,8 @@ local function has_fval_impl(atom, s, opts)
     raise(string_format("bad argument #1 to 'has_fval' (table expected, got %s)", describe(atom)))
   end
   check_arg(s, 2, "has_fval", true, "table or nil")
-  local domain = lazy_domain(helper_env(opts, "has_fval"))
   -- The situation first: the actions it names decide which effect axioms the fluent has.
-  local node = read_situation(s, domain, "s")
+  local domain, node = helper_situation(s, helper_env(opts, "has_fval"))
   local len = expect_length(atom, "atom", 1, 2, "an atom is {F, {args}}")
   local name = rawget(atom, 1)
   if type(name) ~= "string" then raise_at("atom[1]", "a fluent name must be a string, got %s", describe(name)) end
@@ -1590,7 +1608,7 @@ local function has_fval_impl(atom, s, opts)
     end
     args[i] = v
   end
-  local value = fluent_value(decl, node, nil)
+  local value = fluent_value(decl, node, nil, domain)
   if k == 0 then return value end
   local matches = {}
   for i = 1, #value do

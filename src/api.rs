@@ -468,7 +468,7 @@ fn holds_impl(lua: &Lua, (f, s, opts): (Value, Value, Value)) -> Result<Value> {
     let shared = shared(lua);
     let env = helper_env(&opts, "holds", default_env(lua, &shared))?;
     if let Value::Table(t) = &s {
-        if let Some((active, node)) = shared.recognize(t) {
+        if let Some((active, node)) = shared.recognized_in(t, &env) {
             let world = &active.world;
             let (program, formula, frame) = {
                 let mut interner = world.interner.borrow_mut();
@@ -525,7 +525,7 @@ fn has_fval_impl(lua: &Lua, (atom, s, opts): (Value, Value, Value)) -> Result<Va
     let shared = shared(lua);
     let env = helper_env(&opts, "has_fval", default_env(lua, &shared))?;
     if let Value::Table(t) = &s {
-        if let Some((active, node)) = shared.recognize(t) {
+        if let Some((active, node)) = shared.recognized_in(t, &env) {
             let world = &active.world;
             let query = {
                 let mut interner = world.interner.borrow_mut();

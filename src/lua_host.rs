@@ -123,6 +123,16 @@ impl Shared {
         Ok(self.helpers.get_or_init(|| helpers).clone())
     }
 
+    /// The search and node a situation table handed to a running axiom stands for, when that
+    /// search resolves names in `env`: a `holds`/`has_fval` on that table in its call's env
+    /// answers in the search's own world (the call's snapshot of the domain, SPEC §15 rule
+    /// 28); with another env it reads the table and the declarations afresh, as the reference
+    /// does.
+    pub fn recognized_in(&self, table: &Table, env: &Table) -> Option<(Active, NodeId)> {
+        self.recognize(table)
+            .filter(|(active, _)| active.host.env() == env)
+    }
+
     /// The search and node a situation table handed to a running axiom stands for.
     pub fn recognize(&self, table: &Table) -> Option<(Active, NodeId)> {
         let active = self.active.borrow();

@@ -11,6 +11,9 @@
 --    statement, replaced after the call, still runs as it was. COMPATIBILITY item 17: a
 --    table-valued initially is copied then too (emptied afterwards: the iterator still sees
 --    {{"k"}}, a later Do sees the empty value and fails with s2 = {}).
+--  * Rule 28 with rule 24: holds and has_fval called by an iterator's axiom on the situation
+--    it was handed, in the call's env, see the iterator's snapshot; with another opts.env,
+--    that env as it is then.
 require "golog"
 
 D_fluents = Set{"flag"}
@@ -67,4 +70,34 @@ return {
     local later = g.Do({{"pi", {"X"}, {{"?", {"tv", {"X"}}}, {"a"}}}}, {})
     return {first ~= nil, second == nil, #later}
   end, value = {true, true, 0}},
+  -- Rule 28 with rule 24: a has_fval or holds that an axiom of the iterator makes on the
+  -- situation it was handed, in its call's env, answers in the iterator's snapshot: the
+  -- values of 2 and 3, taken away from initially after the first execution, are still seen,
+  -- so all three executions are found. With another opts.env, the helper reads that env's
+  -- declarations as they are then (only 3 there), so after the first execution only 3 is
+  -- possible.
+  {"lua", run = function(g)
+    local E = {D_fluents = {v = true}, D_act = {pick = true}, D_proc = {}}
+    E.v = {arity = 1, initially = {{1}, {2}, {3}}}
+    local other = {D_fluents = {v = true}, D_act = {pick = true}, D_proc = {},
+      v = {arity = 1, initially = {{1}, {2}, {3}}}, pick = {Poss = function() return true end}}
+    local runs = {}
+    for _, helper in ipairs{"has_fval", "holds", "other env"} do
+      E.v.initially = {{1}, {2}, {3}}
+      other.v.initially = {{1}, {2}, {3}}
+      E.pick = {Poss = function(x, s)
+        if helper == "has_fval" then return g.has_fval({"v", {x}}, s) end
+        if helper == "holds" then return g.holds({"v", {x}}, s) end
+        return g.has_fval({"v", {x}}, s, {env = other})
+      end}
+      local picked = {}
+      for s2 in g.solutions({{"#", {{"pick", {1}}}, {{"pick", {2}}}, {{"pick", {3}}}}}, {}, {env = E}) do
+        picked[#picked + 1] = s2[1][2][1]
+        E.v.initially = {{3}}
+        other.v.initially = {{3}}
+      end
+      runs[#runs + 1] = table.concat(picked, " ")
+    end
+    return runs
+  end, value = {"1 2 3", "1 2 3", "1 3"}},
 }
