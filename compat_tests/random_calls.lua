@@ -110,7 +110,7 @@ end
 
 local program
 local function statement(d)
-  local r = rnd(14)
+  local r = rnd(16)
   if r <= 3 then return {"a", {term(d)}} end
   if r == 4 then return {"b"} end
   if r == 5 then return {"?", formula(d)} end
@@ -125,6 +125,17 @@ local function statement(d)
     return {"pi", {v}, body}
   end
   if r == 9 and d < 3 then return {"#", program(d + 1), program(d + 1)} end
+  -- Conditions whose some-witnesses are bound in the branch or the loop's body (SPEC §8),
+  -- and a pi over two variables.
+  if r == 13 and d < 3 then
+    local v = pick{"X", "Y"}
+    local cond = {"some", {v}, pick{{"f", {v}}, {"g", {v, term(d)}}, formula(d)}}
+    if rnd(2) == 1 then return {"if", cond, {{"a", {v}}}, program(d + 1)} end
+    return {"while", cond, {{"a", {v}}}}
+  end
+  if r == 14 and d < 3 then
+    return {"pi", {"X", "Y"}, {{"?", {"g", {"X", "Y"}}}, {"a", {pick{"X", "Y"}}}}}
+  end
   if r == 10 and d < 3 then return {"star", program(d + 1)} end
   if r == 11 then return {"proc_p", {term(d)}} end
   if r == 12 then return {"proc_p"} end
@@ -171,6 +182,8 @@ local function domain()
   -- which differs between processes.
   if r == 5 then E.D_act[junk(0, true)] = junk(0) end
   if r == 6 then E.proc_p = {junk(0), program(1)} end
+  -- A procedure that calls itself (max_depth and max_steps end it).
+  if r == 29 then E.proc_p = {{"X"}, {{"a", {"X"}}, {"#", {}, {{"proc_p", {"X"}}}}}} end
   if r == 7 then E.f.a = junk(0) end
   if r == 8 then local e = junk(0); E.a.Poss = function() error(e, 0) end end
   if r == 9 then local at = atom(0); E.a.Poss = function() return golog.has_fval(at, nil) end end
@@ -226,6 +239,8 @@ local function situation()
   if r == 2 then return junk(0) end
   local s = {}
   for k = 1, rnd(3) - 1 do s[k] = pick{{"a", {term(0)}}, {"b"}, {"b", {}}, {"zz"}, junk(1)} end
+  -- s is read raw too.
+  if rnd(15) == 1 then setmetatable(s, hostile) end
   return s
 end
 
@@ -256,12 +271,24 @@ local function call(n)
     setmetatable(to_make_hostile[k], hostile)
     to_make_hostile[k] = nil
   end
-  inputs(n, "domain broken by rule", broken <= 28 and broken or "none")
-  -- A search that never ends (star of an action whose successor is never possible) is
-  -- stopped by max_steps, unless that is the junk under test.
-  local opts = {env = E, max_steps = 300}
-  if rnd(15) == 1 then opts.max_steps = junk(0) end
+  inputs(n, "domain broken by rule", broken <= 29 and broken or "none")
+  -- A search that never ends (star of an action whose successor is never possible, a
+  -- procedure that calls itself) is stopped by max_steps, unless that is the junk under test.
+  local opts = {env = E, max_steps = 60}
+  if rnd(15) == 1 then
+    -- Junk, but a valid limit past 60 (1e15, inf) would let a search that never ends run on,
+    -- and the reference regresses every query through the whole history.
+    local v = junk(0)
+    if type(v) == "number" and v > 60 then v = 60 end
+    opts.max_steps = v
+  end
   if rnd(15) == 1 then opts.max_depth = junk(0) end
+  if rnd(12) == 1 then opts.max_depth = rnd(4) - 1 end
+  -- Junk for opts itself, but not a table, which would leave max_steps out.
+  if rnd(40) == 1 then
+    local v = junk(0)
+    if type(v) ~= "table" then opts = v end
+  end
   local line
   local mode = rnd(6)
   if mode == 6 then
@@ -285,7 +312,7 @@ local function call(n)
     line = ok and (helper .. " " .. tostring(res)) or ("err " .. tostring(res))
   elseif mode == 1 then
     local s = situation()
-    inputs(n, "solutions", prog, s, opts.max_steps, opts.max_depth)
+    inputs(n, "solutions", prog, s, opts)
     local ok, res = pcall(function()
       local out = {}
       local change = rnd(4) == 1 and junk(0)
@@ -302,17 +329,17 @@ local function call(n)
     line = ok and ("sol " .. res) or ("err " .. tostring(res))
   elseif mode == 2 then
     local f, s = formula(0), situation()
-    inputs(n, "holds", f, s, opts.max_steps, opts.max_depth)
+    inputs(n, "holds", f, s, opts)
     local ok, res = pcall(golog.holds, f, s, opts)
     line = ok and ("holds " .. tostring(res)) or ("err " .. tostring(res))
   elseif mode == 3 then
     local at, s = atom(0), situation()
-    inputs(n, "has_fval", at, s, opts.max_steps, opts.max_depth)
+    inputs(n, "has_fval", at, s, opts)
     local ok, res = pcall(golog.has_fval, at, s, opts)
     line = ok and ("fval " .. show(res)) or ("err " .. tostring(res))
   else
     local s = situation()
-    inputs(n, "Do", prog, s, opts.max_steps, opts.max_depth)
+    inputs(n, "Do", prog, s, opts)
     local ok, res, failure = pcall(golog.Do, prog, s, opts)
     line = ok and ("ok " .. show(res) .. " " .. tostring(failure)) or ("err " .. tostring(res))
   end
