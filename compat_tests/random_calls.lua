@@ -16,7 +16,7 @@
 -- two processes. With DUMP=<i> in the environment, call i's inputs go to stderr.
 --
 -- The inputs are drawn from one small domain (fluents f/1, g/2, p/0, actions a and b,
--- procedure proc_p), broken in one place about one time in two (an arity, an initially, a
+-- procedure proc_p), broken in one place about four times in five (an arity, an initially, a
 -- Poss, a set key, an effect axiom, a procedure table, an axiom that gives junk), and a
 -- program, formula or atom built from
 -- the SPEC's statements and formulas with junk in any place: numbers at the edges of their
