@@ -1553,7 +1553,7 @@ end
 -- named, and `s` read into a new node.
 local function helper_situation(s, env)
   local handed = axiom_situation
-  if handed and s ~= nil and rawequal(s, handed.s) and rawequal(env, handed.domain.env) then
+  if handed and rawequal(s, handed.s) and rawequal(env, handed.domain.env) then
     return handed.domain, handed.node
   end
   local domain = lazy_domain(env)

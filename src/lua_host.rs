@@ -129,16 +129,10 @@ impl Shared {
     /// 28); with another env it reads the table and the declarations afresh, as the reference
     /// does.
     pub fn recognized_in(&self, table: &Table, env: &Table) -> Option<(Active, NodeId)> {
-        self.recognize(table)
-            .filter(|(active, _)| active.host.env() == env)
-    }
-
-    /// The search and node a situation table handed to a running axiom stands for.
-    pub fn recognize(&self, table: &Table) -> Option<(Active, NodeId)> {
         let active = self.active.borrow();
         for entry in active.iter().rev() {
             if let Some(node) = entry.host.node_of(table) {
-                return Some((entry.clone(), node));
+                return (entry.host.env() == env).then(|| (entry.clone(), node));
             }
         }
         None
