@@ -83,8 +83,8 @@ for host in lua51 luajit; do
 done
 echo "== SKIPPED: tests/differential_memory.rs under embedded LuaJIT (docs/luajit-memory-limit.md)"
 skipped+=("differential_memory under embedded LuaJIT (an upstream crash, docs/luajit-memory-limit.md)")
-echo "== SKIPPED: native_memory's the_reference_stays_usable_wherever_memory_runs_out under embedded LuaJIT (ignored there, docs/luajit-memory-limit.md)"
-skipped+=("native_memory's reference loop under embedded LuaJIT (the same crash)")
+echo "== SKIPPED: native_memory's the_reference_stays_usable_wherever_memory_runs_out and batches_of_witnesses_with_memory_running_out_anywhere under embedded LuaJIT (ignored there, docs/luajit-memory-limit.md)"
+skipped+=("native_memory's reference loop and batch sweep under embedded LuaJIT (the same crash)")
 
 for host in lua51 lua54 luajit; do
   section "build the module for $host"

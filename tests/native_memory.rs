@@ -231,7 +231,17 @@ fn a_program_lowered_on_the_kept_domain_with_memory_running_out_anywhere() -> Re
 /// part once lost that part on Lua 5.1 and 5.4, and its arguments then allocated outside a
 /// protected call: memory running out there skipped the call's cleanup, and every later `Do`
 /// was refused as called from inside an axiom.)
+///
+/// Not run under the embedded LuaJIT: there it aborted in 2 of 100 runs with `LuaJIT ASSERT
+/// lj_state.c:235: close_state: memory leak of -72 bytes`, and the same loop on the
+/// reference, with no golog code in Rust, aborted so in 150 of 150 runs (2026-12-25): the
+/// upstream fault of docs/luajit-memory-limit.md. cargo lists it as ignored there and
+/// scripts/test-all.sh reports it as SKIPPED.
 #[test]
+#[cfg_attr(
+    feature = "luajit",
+    ignore = "the embedded LuaJIT crashes under mlua's memory limit (docs/luajit-memory-limit.md)"
+)]
 fn batches_of_witnesses_with_memory_running_out_anywhere() -> Result<()> {
     const DOMAIN: &str = r#"
 require "golog"
