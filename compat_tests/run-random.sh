@@ -12,7 +12,7 @@
 # and how many ended in each way (so that a generator that only made errors would show);
 # on a difference, the first differing lines of both backends and the command that prints
 # that call's inputs. A missing interpreter is SKIPPED (with GOLOG_REQUIRE_ALL_HOSTS=1, an
-# error). Exits non-zero when the outputs differ, or a run did not print its COUNT lines (a
+# error); STOCK_HOSTS="luajit" tries fewer (compat_tests/stock-hosts.sh). Exits non-zero when the outputs differ, or a run did not print its COUNT lines (a
 # crash or a hang, stopped after 300 s).
 set -u
 seeds="${1:-$(seq 1 20)}"
@@ -23,16 +23,9 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 status=0
 cd "$root" || exit 2
-for lua in lua5.1 lua5.4 luajit; do
-  if ! command -v "$lua" >/dev/null 2>&1; then
-    if [ "${GOLOG_REQUIRE_ALL_HOSTS:-0}" = "1" ]; then
-      echo "== $lua: MISSING (GOLOG_REQUIRE_ALL_HOSTS=1)"
-      status=1
-    else
-      echo "== $lua: SKIPPED (not installed)"
-    fi
-    continue
-  fi
+. "$here/stock-hosts.sh"
+for lua in $STOCK_HOSTS; do
+  host_present "$lua" || continue
   calls=0
   : >"$out/all"
   for seed in $seeds; do

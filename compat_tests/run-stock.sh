@@ -7,8 +7,9 @@
 # Options after the implementation go to run.lua (--in-coroutine runs every check inside a
 # coroutine).
 # A missing interpreter is reported as SKIPPED (never as passed). With
-# GOLOG_REQUIRE_ALL_HOSTS=1 a missing interpreter is an error. Exits non-zero when any
-# host failed (or was required but missing).
+# GOLOG_REQUIRE_ALL_HOSTS=1 a missing interpreter is an error. STOCK_HOSTS="lua5.4" tries
+# fewer (compat_tests/stock-hosts.sh). Exits non-zero when any host failed (or was required
+# but missing).
 set -u
 impl="${1:-}"
 case "$impl" in
@@ -19,18 +20,11 @@ shift
 here=$(cd "$(dirname "$0")" && pwd)
 status=0
 summary=""
-for lua in lua5.1 lua5.4 luajit; do
-  if ! command -v "$lua" >/dev/null 2>&1; then
-    if [ "${GOLOG_REQUIRE_ALL_HOSTS:-0}" = "1" ]; then
-      echo "== $lua: MISSING (GOLOG_REQUIRE_ALL_HOSTS=1)"
-      summary="$summary
-$lua: MISSING"
-      status=1
-    else
-      echo "== $lua: SKIPPED (not installed)"
-      summary="$summary
-$lua: SKIPPED"
-    fi
+. "$here/stock-hosts.sh"
+for lua in $STOCK_HOSTS; do
+  if ! host_present "$lua"; then
+    summary="$summary
+$lua: $absent"
     continue
   fi
   echo "== $lua ($impl)"
