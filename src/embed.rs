@@ -71,17 +71,23 @@ impl Golog {
     }
 
     /// Runs a domain file (the paper's format: it declares `D_fluents`, `D_act`, `D_proc`
-    /// and their tables as globals).
+    /// and their tables as globals). The file is Lua source in any encoding, read as bytes, as
+    /// `dofile` reads it (a domain written in Latin-1 loads; see [`Arg`] for how its names
+    /// come back).
     pub fn load_domain_file(&self, path: impl AsRef<Path>) -> mlua::Result<()> {
         let path = path.as_ref();
-        let source = std::fs::read_to_string(path).map_err(|e| {
+        let source = std::fs::read(path).map_err(|e| {
             mlua::Error::runtime(format!("golog: cannot read {}: {e}", path.display()))
         })?;
-        self.load_domain(&source, &path.display().to_string())
+        self.load_chunk(&source, &path.display().to_string())
     }
 
     /// Runs domain source text; `chunk_name` appears in error positions.
     pub fn load_domain(&self, source: &str, chunk_name: &str) -> mlua::Result<()> {
+        self.load_chunk(source.as_bytes(), chunk_name)
+    }
+
+    fn load_chunk(&self, source: &[u8], chunk_name: &str) -> mlua::Result<()> {
         self.lua
             .load(source)
             .set_name(format!("@{chunk_name}"))
@@ -207,6 +213,39 @@ mod tests {
             "latin1",
         )?;
         let execution = golog.run(r#"{{"s\233rvir", {"\233t\233", 1}}}"#)?;
+        assert_lossy_servir(&execution);
+        Ok(())
+    }
+
+    /// A domain file in Latin-1 (not UTF-8) loads, as `dofile` would load it, and runs; a file
+    /// that cannot be read is named in a `golog:` error.
+    #[test]
+    fn a_domain_file_that_is_not_utf8_loads() -> mlua::Result<()> {
+        let dir = std::env::temp_dir().join(format!("golog-embed-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(mlua::Error::external)?;
+        let file = dir.join("latin1.lua");
+        let mut source = b"D_fluents = Set{}\nD_act = Set{'s".to_vec();
+        source.extend_from_slice(b"\xe9rvir'}\nD_proc = Set{}\n_G['s\xe9rvir'] = ");
+        source.extend_from_slice(b"{Poss = function() return true end}\n");
+        source.extend_from_slice(b"PROGRAM = {{'s\xe9rvir', {'\xe9t\xe9', 1}}}\n");
+        std::fs::write(&file, &source).map_err(mlua::Error::external)?;
+        let golog = Golog::new()?;
+        let loaded = golog.load_domain_file(&file);
+        let missing = golog.load_domain_file(dir.join("missing.lua"));
+        std::fs::remove_dir_all(&dir).map_err(mlua::Error::external)?;
+        loaded?;
+        let program: mlua::Value = golog.lua().globals().get("PROGRAM")?;
+        assert_lossy_servir(&golog.run_value(program)?);
+        let message = missing.expect_err("a missing file is an error").to_string();
+        assert!(
+            message.contains("golog: cannot read ") && message.contains("missing.lua"),
+            "{message}"
+        );
+        Ok(())
+    }
+
+    /// The one action `s\233rvir("\233t\233", 1)` of the Latin-1 domains above, read lossily.
+    fn assert_lossy_servir(execution: &super::Execution) {
         assert_eq!(execution.actions.len(), 1);
         assert_eq!(execution.actions[0].name, "s\u{FFFD}rvir");
         assert_eq!(
@@ -216,6 +255,5 @@ mod tests {
                 super::Arg::Int(1)
             ]
         );
-        Ok(())
     }
 }
