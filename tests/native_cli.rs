@@ -168,3 +168,58 @@ fn a_domain_in_latin1_runs_and_prints_its_trace() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Arguments that are not UTF-8 (a Latin-1 file name `caf\xe9.lua`, an action named
+/// `s\xe9rvir` given to `--run`) are taken as the bytes they are, on both backends; reading
+/// them as Rust `String`s made the program panic (exit status 101). A bad option that is not
+/// UTF-8 is named in a message, with U+FFFD for its bad byte.
+#[cfg(unix)]
+#[test]
+fn arguments_that_are_not_utf8_are_taken_as_bytes() {
+    use std::ffi::OsStr;
+    use std::os::unix::ffi::OsStrExt;
+    let dir = std::env::temp_dir().join(format!("golog-cli-args-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    let file = dir.join(OsStr::from_bytes(b"caf\xe9.lua"));
+    std::fs::write(
+        &file,
+        b"D_fluents = Set{}\nD_act = Set{\"s\xe9rvir\"}\nD_proc = Set{}\n\
+          _G[\"s\xe9rvir\"] = {Poss = function() return true end}\n",
+    )
+    .expect("the domain file is written");
+    let run = |args: &[&OsStr]| {
+        Command::new(env!("CARGO_BIN_EXE_golog"))
+            .args(args)
+            .output()
+            .expect("the golog binary runs")
+    };
+    let name = OsStr::from_bytes(b"s\xe9rvir");
+    for backend in ["native", "reference"] {
+        let out = run(&[
+            file.as_os_str(),
+            OsStr::new("--run"),
+            name,
+            OsStr::new("--backend"),
+            OsStr::new(backend),
+        ]);
+        assert!(
+            out.status.success(),
+            "{backend}: {:?} {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            out.stdout.starts_with(b"s\xe9rvir\nfailure: false\n"),
+            "{backend}: {:?}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+    }
+    let out = run(&[file.as_os_str(), OsStr::from_bytes(b"--\xe9")]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.starts_with("golog: unknown option '--\u{FFFD}'\nusage: golog FILE.lua"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -6,7 +6,9 @@
 //! time taken; with `--all`, the number of executions `golog.solutions` yields. Invariant:
 //! every error ends the program with a message on stderr and exit status 1.
 
+use std::ffi::{OsStr, OsString};
 use std::io::Write;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -49,36 +51,58 @@ enum Command {
 }
 
 struct Args {
-    file: String,
+    file: PathBuf,
     reference: bool,
-    run: Option<String>,
+    /// The name's bytes: an argument need not be UTF-8 (a domain written in Latin-1).
+    run: Option<Vec<u8>>,
     all: bool,
 }
 
-fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Command, String> {
+/// An argument's bytes as the system gave them (on Unix; elsewhere its text, read lossily).
+fn bytes_of(arg: &OsStr) -> Vec<u8> {
+    #[cfg(unix)]
+    {
+        std::os::unix::ffi::OsStrExt::as_bytes(arg).to_vec()
+    }
+    #[cfg(not(unix))]
+    {
+        arg.to_string_lossy().into_owned().into_bytes()
+    }
+}
+
+/// Reads the arguments as the system gave them, so that one that is not UTF-8 (a file or
+/// procedure name in Latin-1) is taken, not a panic; messages quote such an argument with
+/// U+FFFD in place of its bad bytes.
+fn parse_args(args: impl IntoIterator<Item = OsString>) -> Result<Command, String> {
     let mut args = args.into_iter();
     let (mut file, mut reference, mut run, mut all) = (None, false, None, false);
     while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--backend" => match args.next().as_deref() {
-                Some("native") => reference = false,
-                Some("reference") => reference = true,
-                Some(other) => {
-                    return Err(format!(
-                        "--backend must be native or reference, got '{other}'\n{USAGE}"
-                    ))
-                }
+        let shown = arg.to_string_lossy();
+        match arg.to_str() {
+            Some("--backend") => match args.next() {
+                Some(value) => match value.to_str() {
+                    Some("native") => reference = false,
+                    Some("reference") => reference = true,
+                    _ => {
+                        let other = value.to_string_lossy();
+                        return Err(format!(
+                            "--backend must be native or reference, got '{other}'\n{USAGE}"
+                        ));
+                    }
+                },
                 None => return Err(format!("--backend needs native or reference\n{USAGE}")),
             },
-            "--run" => match args.next() {
-                Some(name) if !name.starts_with("--") => run = Some(name),
+            Some("--run") => match args.next().map(|name| bytes_of(&name)) {
+                Some(name) if !name.starts_with(b"--") => run = Some(name),
                 _ => return Err(format!("--run needs a procedure or action name\n{USAGE}")),
             },
-            "--all" => all = true,
-            "--help" | "-h" => return Ok(Command::Help),
-            _ if arg.starts_with('-') => return Err(format!("unknown option '{arg}'\n{USAGE}")),
-            _ if file.is_none() => file = Some(arg),
-            _ => return Err(format!("one FILE.lua only, got '{arg}' too\n{USAGE}")),
+            Some("--all") => all = true,
+            Some("--help" | "-h") => return Ok(Command::Help),
+            _ if bytes_of(&arg).starts_with(b"-") => {
+                return Err(format!("unknown option '{shown}'\n{USAGE}"))
+            }
+            _ if file.is_none() => file = Some(PathBuf::from(arg)),
+            _ => return Err(format!("one FILE.lua only, got '{shown}' too\n{USAGE}")),
         }
     }
     let file = file.ok_or_else(|| format!("no FILE.lua given\n{USAGE}"))?;
@@ -121,16 +145,17 @@ fn load_backend(lua: &Lua, reference: bool) -> mlua::Result<Table> {
 fn run(args: &Args) -> Result<(), String> {
     let lua = Lua::new();
     let golog = load_backend(&lua, args.reference).map_err(message)?;
-    let source =
-        std::fs::read(&args.file).map_err(|e| format!("cannot read {}: {e}", args.file))?;
+    let file = args.file.display();
+    let source = std::fs::read(&args.file).map_err(|e| format!("cannot read {file}: {e}"))?;
     lua.load(source)
-        .set_name(format!("@{}", args.file))
+        .set_name(format!("@{file}"))
         .exec()
         .map_err(message)?;
     let Some(name) = &args.run else { return Ok(()) };
     let program = lua.create_table().map_err(message)?;
     let call = lua.create_table().map_err(message)?;
-    call.raw_set(1, name.as_str()).map_err(message)?;
+    let name = lua.create_string(name).map_err(message)?;
+    call.raw_set(1, name).map_err(message)?;
     program.raw_set(1, call).map_err(message)?;
     let start = Instant::now();
     if args.all {
@@ -163,7 +188,7 @@ fn run(args: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let result = parse_args(std::env::args().skip(1)).and_then(|command| match command {
+    let result = parse_args(std::env::args_os().skip(1)).and_then(|command| match command {
         Command::Run(args) => run(&args),
         Command::Help => {
             println!("{HELP}");
