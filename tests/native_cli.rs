@@ -223,3 +223,49 @@ fn arguments_that_are_not_utf8_are_taken_as_bytes() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An error message keeps the bytes of the names it quotes (an axiom's own message naming a
+/// Latin-1 action), on both backends, with or without `--all`; they used to come back with
+/// U+FFFD in place of each bad byte. An error value that is not a string is shown as `lua.c`
+/// shows it.
+#[test]
+fn error_messages_keep_their_bytes() {
+    let dir = std::env::temp_dir().join(format!("golog-cli-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    let domain = dir.join("latin1.lua");
+    std::fs::write(
+        &domain,
+        b"D_fluents = Set{}\nD_act = Set{\"go\"}\nD_proc = Set{\"proc_main\"}\n\
+          go = {Poss = function() error(\"caf\xe9 closed\", 0) end}\n\
+          proc_main = {{}, {{\"go\", {}}}}\n",
+    )
+    .expect("the domain file is written");
+    let table_error = dir.join("table_error.lua");
+    std::fs::write(&table_error, b"error({})\n").expect("the file is written");
+    let path = |p: &std::path::Path| p.to_str().expect("a UTF-8 temp path").to_string();
+    let (domain, table_error) = (path(&domain), path(&table_error));
+    for backend in ["native", "reference"] {
+        for all in [false, true] {
+            let mut args = vec![&domain[..], "--run", "proc_main", "--backend", backend];
+            if all {
+                args.push("--all");
+            }
+            let out = golog(&args);
+            assert_eq!(out.status.code(), Some(1), "{args:?}");
+            assert_eq!(
+                out.stderr,
+                b"golog: go.Poss(): caf\xe9 closed\n",
+                "{args:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        let out = golog(&[&table_error, "--backend", backend]);
+        assert_eq!(out.status.code(), Some(1), "{backend}");
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr),
+            "golog: (error object is a table value)\n",
+            "{backend}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -17,17 +17,62 @@ use mlua::{Lua, Table, Value};
 /// The pure-Lua reference, embedded so `--backend reference` needs no files.
 const REFERENCE: &str = include_str!("../../lua/golog.lua");
 
-/// Formats a situation table in the trace notation (COMPATIBILITY item 15).
-const TRACE: &str = r#"
-local s = ...
-local parts = {}
-for i = 1, #s do
-  local action, args = s[i][1], s[i][2] or {}
-  local shown = {}
-  for j = 1, #args do shown[j] = tostring(args[j]) end
-  parts[i] = #shown == 0 and tostring(action) or (tostring(action) .. "(" .. table.concat(shown, ",") .. ")")
+/// The program's Lua half: loads the domain file and runs the search, each under `pcall`,
+/// so that an error comes back as the Lua value it is, with its bytes (a message that names a
+/// Latin-1 action keeps them), and formats a situation in the trace notation (COMPATIBILITY
+/// item 15). Returns `load_file(source, chunk_name)` -> `true` or `false, message`, and
+/// `search(golog, name, all)` -> `true, trace, failure` (with `all`, `true, count`) or
+/// `false, message`; an error value that is not a string or a number is shown as `lua.c`
+/// shows it (its `__tostring`, or `(error object is a table value)`).
+const DRIVER: &str = r#"
+local load = loadstring or load
+local function trace(s)
+  local parts = {}
+  for i = 1, #s do
+    local action, args = s[i][1], s[i][2] or {}
+    local shown = {}
+    for j = 1, #args do shown[j] = tostring(args[j]) end
+    parts[i] = #shown == 0 and tostring(action) or (tostring(action) .. "(" .. table.concat(shown, ",") .. ")")
+  end
+  return table.concat(parts, " ")
 end
-return table.concat(parts, " ")
+local function text(e)
+  local kind = type(e)
+  if kind == "string" or kind == "number" then return tostring(e) end
+  local mt = getmetatable(e)
+  if type(mt) == "table" and rawget(mt, "__tostring") ~= nil then
+    local ok, shown = pcall(tostring, e)
+    if ok and type(shown) == "string" then return shown end
+  end
+  return "(error object is a " .. kind .. " value)"
+end
+local function load_file(source, chunk_name)
+  local f, e = load(source, chunk_name)
+  if not f then return false, "syntax error: " .. text(e) end
+  local ok, e2 = pcall(f)
+  if not ok then return false, text(e2) end
+  return true
+end
+-- golog's functions are called by pcall itself, so that their errors, raised at the caller's
+-- level, name no position of this chunk.
+local function search(golog, name, all)
+  local program = {{name}}
+  if all then
+    local ok, next_execution = pcall(golog.solutions, program, {})
+    if not ok then return false, text(next_execution) end
+    local count = 0
+    while true do
+      local ok2, s = pcall(next_execution)
+      if not ok2 then return false, text(s) end
+      if s == nil then return true, count end
+      count = count + 1
+    end
+  end
+  local ok, s2, failure = pcall(golog.Do, program, {})
+  if not ok then return false, text(s2) end
+  return true, trace(s2), failure
+end
+return load_file, search
 "#;
 
 const USAGE: &str = "usage: golog FILE.lua [--backend native|reference] [--run NAME] [--all]";
@@ -142,39 +187,56 @@ fn load_backend(lua: &Lua, reference: bool) -> mlua::Result<Table> {
     }
 }
 
-fn run(args: &Args) -> Result<(), String> {
+/// A failure the program reports: a message of its own, or one a Lua error gave, as its bytes.
+enum Failure {
+    Text(String),
+    Bytes(Vec<u8>),
+}
+
+impl From<String> for Failure {
+    fn from(text: String) -> Failure {
+        Failure::Text(text)
+    }
+}
+
+/// What the driver's functions return: `true, results...`, or `false, message` (the message's
+/// bytes kept).
+fn driver_result<R: mlua::FromLuaMulti>(
+    result: mlua::Result<(bool, mlua::MultiValue)>,
+    lua: &Lua,
+) -> Result<R, Failure> {
+    let (ok, rest) = result.map_err(|e| Failure::Text(message(e)))?;
+    if ok {
+        return R::from_lua_multi(rest, lua).map_err(|e| Failure::Text(message(e)));
+    }
+    match rest.into_iter().next() {
+        Some(Value::String(text)) => Err(Failure::Bytes(text.as_bytes().to_vec())),
+        _ => Err(Failure::Text("an error without a message".into())),
+    }
+}
+
+fn run(args: &Args) -> Result<(), Failure> {
     let lua = Lua::new();
     let golog = load_backend(&lua, args.reference).map_err(message)?;
+    let (load_file, search): (mlua::Function, mlua::Function) = lua
+        .load(DRIVER)
+        .set_name("=driver")
+        .call(())
+        .map_err(message)?;
     let file = args.file.display();
     let source = std::fs::read(&args.file).map_err(|e| format!("cannot read {file}: {e}"))?;
-    lua.load(source)
-        .set_name(format!("@{file}"))
-        .exec()
-        .map_err(message)?;
+    let source = lua.create_string(source).map_err(message)?;
+    driver_result::<()>(load_file.call((source, format!("@{file}"))), &lua)?;
     let Some(name) = &args.run else { return Ok(()) };
-    let program = lua.create_table().map_err(message)?;
-    let call = lua.create_table().map_err(message)?;
     let name = lua.create_string(name).map_err(message)?;
-    call.raw_set(1, name).map_err(message)?;
-    program.raw_set(1, call).map_err(message)?;
     let start = Instant::now();
+    let searched = search.call((golog, name, args.all));
     if args.all {
-        let solutions: mlua::Function = golog.get("solutions").map_err(message)?;
-        let next: mlua::Function = solutions
-            .call((program, lua.create_table().map_err(message)?))
-            .map_err(message)?;
-        let mut count = 0u64;
-        while !matches!(next.call::<Value>(()).map_err(message)?, Value::Nil) {
-            count += 1;
-        }
+        let count: u64 = driver_result(searched, &lua)?;
         println!("executions: {count}");
     } else {
-        let do_fn: mlua::Function = golog.get("Do").map_err(message)?;
-        let (s2, failure): (Table, bool) = do_fn
-            .call((program, lua.create_table().map_err(message)?))
-            .map_err(message)?;
+        let (trace, failure): (mlua::LuaString, bool) = driver_result(searched, &lua)?;
         // The trace's bytes as they are: names need not be UTF-8 (a domain in Latin-1).
-        let trace: mlua::LuaString = lua.load(TRACE).call(s2).map_err(message)?;
         let mut stdout = std::io::stdout().lock();
         stdout
             .write_all(&trace.as_bytes())
@@ -188,22 +250,26 @@ fn run(args: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let result = parse_args(std::env::args_os().skip(1)).and_then(|command| match command {
-        Command::Run(args) => run(&args),
-        Command::Help => {
+    let result = match parse_args(std::env::args_os().skip(1)) {
+        Ok(Command::Run(args)) => run(&args),
+        Ok(Command::Help) => {
             println!("{HELP}");
             Ok(())
         }
-    });
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) if message.starts_with("golog: ") => {
-            eprintln!("{message}");
-            ExitCode::FAILURE
-        }
-        Err(message) => {
-            eprintln!("golog: {message}");
-            ExitCode::FAILURE
-        }
+        Err(text) => Err(Failure::Text(text)),
+    };
+    let message = match result {
+        Ok(()) => return ExitCode::SUCCESS,
+        Err(Failure::Text(text)) => text.into_bytes(),
+        Err(Failure::Bytes(bytes)) => bytes,
+    };
+    // Every message starts with `golog: `, once; its bytes are written as they are.
+    let mut stderr = std::io::stderr().lock();
+    if !message.starts_with(b"golog: ") {
+        let _ = stderr.write_all(b"golog: ");
     }
+    let _ = stderr
+        .write_all(&message)
+        .and_then(|()| stderr.write_all(b"\n"));
+    ExitCode::FAILURE
 }
