@@ -9,9 +9,9 @@ use std::rc::Rc;
 
 use crate::term::Term;
 
-/// Index of a statement in [`Program::stmts`].
+/// Index of a statement in `Program::stmts`.
 pub type StmtId = u32;
-/// Index of a formula in [`Program::formulas`].
+/// Index of a formula in `Program::formulas`.
 pub type FormulaId = u32;
 /// Index of a variable's value in a frame.
 pub type Slot = u16;

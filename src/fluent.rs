@@ -689,7 +689,7 @@ impl FluentStore {
     /// The first tuple after slot `after` (or the first of all) that `accept` takes, with
     /// its slot, in the fluent's value at `node`. `first`: the first term every tuple
     /// `accept` takes has, when known; for a fluent no action changes, the tuples with it
-    /// are found by an index ([`Cursor::index_first_terms`]: the search of a rigid relation
+    /// are found by an index (`Cursor::index_first_terms`: the search of a rigid relation
     /// such as `nextRow(r, r1)` for its `r`).
     #[allow(clippy::too_many_arguments)]
     pub fn scan(

@@ -144,7 +144,7 @@ pub unsafe fn protected(
 /// mlua-sys's compatibility shims find room without growing the stack (see there).
 const RESERVED_SLOTS: c_int = 48;
 
-/// Makes sure the current Lua stack has [`RESERVED_SLOTS`] free slots, on Lua 5.1 and
+/// Makes sure the current Lua stack has `RESERVED_SLOTS` free slots, on Lua 5.1 and
 /// LuaJIT; false when it cannot grow (memory has run out). Called as each of golog's
 /// functions starts, before anything else (api.rs, `run`).
 ///

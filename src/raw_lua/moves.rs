@@ -45,7 +45,7 @@ pub type MoveTables<'a> = (&'a Table, &'a Table, Record<'a>);
 /// Moves a situation table that holds `len` actions to one that keeps the first `keep` and
 /// then holds a `{name, args}` table per action of `actions` (its name, read raw from the axiom
 /// table, and its number of arguments, which are the next ones of `terms`). The entry table
-/// at a position up to [`MADE_ROOM`] is the one an earlier move made there, written over (its
+/// at a position up to `MADE_ROOM` is the one an earlier move made there, written over (its
 /// arguments' table too, when it still holds as many), which the record of the entries
 /// made holds at `2p - 1` and `2p` (entry and arguments); a new one otherwise, recorded.
 /// Returns the record when it made it ([`Record::Make`], and something was appended). The name
