@@ -269,3 +269,33 @@ fn error_messages_keep_their_bytes() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Output that cannot be written (stdout on `/dev/full`) is an error with a message and exit
+/// status 1, for the help, a trace and a count; `println!` panicked there (exit status 101).
+#[cfg(target_os = "linux")]
+#[test]
+fn output_that_cannot_be_written_is_an_error_not_a_panic() {
+    let cases: [&[&str]; 3] = [
+        &["--help"],
+        &["examples/elevator.lua", "--run", "proc_control"],
+        &["examples/elevator.lua", "--run", "proc_control", "--all"],
+    ];
+    for args in cases {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full opens");
+        let out = Command::new(env!("CARGO_BIN_EXE_golog"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdout(full)
+            .output()
+            .expect("the golog binary runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(
+            stderr.starts_with("golog: cannot write the output: "),
+            "{args:?}: {stderr}"
+        );
+    }
+}

@@ -231,31 +231,35 @@ fn run(args: &Args) -> Result<(), Failure> {
     let name = lua.create_string(name).map_err(message)?;
     let start = Instant::now();
     let searched = search.call((golog, name, args.all));
+    let mut out = Vec::new();
     if args.all {
         let count: u64 = driver_result(searched, &lua)?;
-        println!("executions: {count}");
+        out.extend_from_slice(format!("executions: {count}\n").as_bytes());
     } else {
         let (trace, failure): (mlua::LuaString, bool) = driver_result(searched, &lua)?;
         // The trace's bytes as they are: names need not be UTF-8 (a domain in Latin-1).
-        let mut stdout = std::io::stdout().lock();
-        stdout
-            .write_all(&trace.as_bytes())
-            .and_then(|()| stdout.write_all(b"\n"))
-            .map_err(|e| format!("cannot write the trace: {e}"))?;
-        drop(stdout);
-        println!("failure: {failure}");
+        out.extend_from_slice(&trace.as_bytes());
+        out.extend_from_slice(format!("\nfailure: {failure}\n").as_bytes());
     }
-    println!("time: {:.3} ms", start.elapsed().as_secs_f64() * 1000.0);
-    Ok(())
+    let elapsed = start.elapsed().as_secs_f64() * 1000.0;
+    out.extend_from_slice(format!("time: {elapsed:.3} ms\n").as_bytes());
+    write_out(&out)
+}
+
+/// Writes to stdout; a failure (a closed pipe) is an error of the program, not a panic as
+/// `println!`'s would be.
+fn write_out(bytes: &[u8]) -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(bytes)
+        .and_then(|()| stdout.flush())
+        .map_err(|e| Failure::Text(format!("cannot write the output: {e}")))
 }
 
 fn main() -> ExitCode {
     let result = match parse_args(std::env::args_os().skip(1)) {
         Ok(Command::Run(args)) => run(&args),
-        Ok(Command::Help) => {
-            println!("{HELP}");
-            Ok(())
-        }
+        Ok(Command::Help) => write_out(format!("{HELP}\n").as_bytes()),
         Err(text) => Err(Failure::Text(text)),
     };
     let message = match result {
