@@ -12,6 +12,13 @@ fn golog(args: &[&str]) -> std::process::Output {
         .expect("the golog binary runs")
 }
 
+/// A new scratch folder for one test (the test removes it).
+fn scratch_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("golog-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    dir
+}
+
 const TRACE: &str = "down(3) turnoff(3) open close up(5) turnoff(5) open close down(0) open";
 
 #[test]
@@ -140,8 +147,7 @@ fn bad_arguments_say_what_is_wrong_and_exit_non_zero() {
 /// trace to a Rust `String`.
 #[test]
 fn a_domain_in_latin1_runs_and_prints_its_trace() {
-    let dir = std::env::temp_dir().join(format!("golog-cli-latin1-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    let dir = scratch_dir("latin1");
     let file = dir.join("latin1.lua");
     std::fs::write(
         &file,
@@ -178,8 +184,7 @@ fn a_domain_in_latin1_runs_and_prints_its_trace() {
 fn arguments_that_are_not_utf8_are_taken_as_bytes() {
     use std::ffi::OsStr;
     use std::os::unix::ffi::OsStrExt;
-    let dir = std::env::temp_dir().join(format!("golog-cli-args-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    let dir = scratch_dir("args");
     let file = dir.join(OsStr::from_bytes(b"caf\xe9.lua"));
     std::fs::write(
         &file,
@@ -230,8 +235,7 @@ fn arguments_that_are_not_utf8_are_taken_as_bytes() {
 /// shows it.
 #[test]
 fn error_messages_keep_their_bytes() {
-    let dir = std::env::temp_dir().join(format!("golog-cli-errors-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("a scratch folder");
+    let dir = scratch_dir("errors");
     let domain = dir.join("latin1.lua");
     std::fs::write(
         &domain,
