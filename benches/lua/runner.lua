@@ -12,9 +12,11 @@
 -- `first`; mode all counts the executions of golog.solutions and compares the count with
 -- `count`. A workload with `calls = k` is k such calls per run, each checked. time is the
 -- median over R runs of a run's os.clock() time (CPU time) around the calls of Do or the
--- loops over golog.solutions, checks excluded. A run shorter than 0.1 s is repeated until
--- the runs add up to 0.3 s (at most 1000 runs; exactly one run when the environment has
--- GOLOG_BENCH_ONCE=1). Every run's result is checked; one wrong result makes the case
+-- loops over golog.solutions, checks excluded. A run shorter than 1 s is repeated until
+-- there are at least 3 runs and they add up to 0.3 s (at most 1000 runs; exactly one run
+-- when the environment has GOLOG_BENCH_ONCE=1): a process's first run can be slower than the
+-- next ones (native elevator(1000) on Lua 5.4, 2026-12-25: 0.081 s and 0.090 s, then
+-- 0.064-0.071 s), and the median of three is not. Every run's result is checked; one wrong result makes the case
 -- FAIL. Exit status: 0 ok, 1 FAIL, 2 error or bad use.
 --
 -- --impl reference puts lua/?.lua first on package.path; --impl native puts
@@ -180,7 +182,7 @@ repeat
   spent = spent + t
   all_ok = all_ok and ok
   actions, solutions = a, n
-until times[1] >= 0.1 or spent >= 0.3 or #times >= 1000 or once
+until times[1] >= 1 or (#times >= 3 and spent >= 0.3) or #times >= 1000 or once
 
 table.sort(times)
 local median = times[math.floor((#times + 1) / 2)]

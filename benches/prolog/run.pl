@@ -14,8 +14,8 @@
     where time is the median wall time of the searches (get_time/1 around each do/3 call,
     or around the backtracking loop over it; checks excluded) over R runs, and cpu the same
     for statistics(cputime), the kind of clock (CPU time) the Lua runner uses. A run shorter
-    than 0.1 s is repeated until the runs add up to 0.3 s (at most 1000 runs, as
-    benches/lua/runner.lua does; exactly one run when the environment has
+    than 1 s is repeated until there are at least 3 runs and they add up to 0.3 s (at most
+    1000 runs, as benches/lua/runner.lua does; exactly one run when the environment has
     GOLOG_BENCH_ONCE=1). actions is the length of the first execution (mode first) or the
     total over all executions (mode all). Every run is checked. Exits 0 on ok, 1 on FAIL,
     2 on bad use. Mode trace prints the first execution's trace (in the notation of
@@ -77,8 +77,9 @@ expected(Mode, Size, Expected) :-
         halt(2)
     ).
 
-/*  runs(...): one run is K searches; a run shorter than 0.1 s is repeated until the runs
-    add up to 0.3 s (at most 1000 runs), the rule of benches/lua/runner.lua. Every run's
+/*  runs(...): one run is K searches; a run shorter than 1 s is repeated until there are at
+    least 3 runs and they add up to 0.3 s (at most 1000 runs), the rule of
+    benches/lua/runner.lua. Every run's
     result is checked; Times are the runs' search times. */
 runs(Mode, Program, K, Expected, N0, Spent0, Times0, R0, R, Actions, Solutions, Times) :-
     one_run(Mode, K, Program, Expected, R0, R1, 0, Actions1, none, Solutions1, 0.0-0.0, W-C),
@@ -86,7 +87,7 @@ runs(Mode, Program, K, Expected, N0, Spent0, Times0, R0, R, Actions, Solutions, 
     Spent is Spent0 + W,
     Times1 = [W-C|Times0],
     last(Times1, First-_),
-    (   ( First >= 0.1 ; Spent >= 0.3 ; N1 >= 1000 ; getenv('GOLOG_BENCH_ONCE', '1') )
+    (   ( First >= 1.0 ; N1 >= 3, Spent >= 0.3 ; N1 >= 1000 ; getenv('GOLOG_BENCH_ONCE', '1') )
     ->  R = R1, Actions = Actions1, Solutions = Solutions1, Times = Times1
     ;   runs(Mode, Program, K, Expected, N1, Spent, Times1, R1, R, Actions, Solutions, Times)
     ).
