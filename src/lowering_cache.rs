@@ -481,11 +481,19 @@ struct TableReads {
 /// With it, the same reads as steps over its slots for `raw_lua::reads_unchanged`.
 fn encode(lua: &Lua, mut reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
     let mut envs: Vec<(Vec<u8>, Value)> = Vec::new();
-    let mut seen_env: AHashSet<Vec<u8>> = AHashSet::default();
     let mut groups: Vec<TableReads> = Vec::new();
     let mut group_of: AHashMap<usize, usize> = AHashMap::default();
-    let mut seen_int: AHashSet<(usize, usize)> = AHashSet::default();
-    let mut seen_str: AHashSet<(usize, Vec<u8>)> = AHashSet::default();
+    // The reads kept so far, once each: a table's (by its address) key by index or by name,
+    // and env's names (at address 0, which no table has), each tagged by its kind so that no
+    // two kinds meet. One set for all three: each set type is code of its own in a module
+    // that must stay under 1 MiB.
+    let mut seen: AHashSet<(usize, Vec<u8>)> = AHashSet::default();
+    let tagged = |tag: u8, bytes: &[u8]| -> Vec<u8> {
+        let mut key = Vec::with_capacity(1 + bytes.len());
+        key.push(tag);
+        key.extend_from_slice(bytes);
+        key
+    };
     let mut group = |t: &Table, groups: &mut Vec<TableReads>| -> usize {
         *group_of.entry(t.to_pointer() as usize).or_insert_with(|| {
             groups.push(TableReads {
@@ -522,18 +530,16 @@ fn encode(lua: &Lua, mut reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
                 };
                 let key = match key {
                     Key::Int(i) => {
-                        if !seen_int.insert((p, i)) {
+                        if !seen.insert((p, tagged(b'i', &i.to_le_bytes()))) {
                             continue;
                         }
                         Value::Integer(i as i64)
                     }
                     Key::Str(bytes) => {
-                        if seen_str.contains(&(p, bytes.clone())) {
+                        if !seen.insert((p, tagged(b's', &bytes))) {
                             continue;
                         }
-                        let key = Value::String(lua.create_string(&bytes).map_err(host)?);
-                        seen_str.insert((p, bytes));
-                        key
+                        Value::String(lua.create_string(&bytes).map_err(host)?)
                     }
                     Key::Value(key) => key,
                 };
@@ -549,7 +555,7 @@ fn encode(lua: &Lua, mut reads: Vec<Read>) -> Result<(Table, Vec<CheckStep>)> {
                 groups[g].count = Some(count);
             }
             Read::Env(name, value) => {
-                if seen_env.insert(name.clone()) {
+                if seen.insert((0, tagged(b'e', &name))) {
                     envs.push((name, value));
                 }
             }
