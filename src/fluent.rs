@@ -260,13 +260,15 @@ impl Cursor {
                 removed.push((slot, tuple.clone()));
             }
         }
-        let removed_slots: Option<AHashSet<u32>> = (removed.len() > FEW).then(|| {
+        // Slots as `usize`: the lowering's `AHashSet<usize>` is the same type, so one copy of
+        // the set's code serves both (the module must stay under 1 MiB).
+        let removed_slots: Option<AHashSet<usize>> = (removed.len() > FEW).then(|| {
             let mut slots = AHashSet::with_capacity_and_hasher(removed.len(), hash_state());
-            slots.extend(removed.iter().map(|(slot, _)| *slot));
+            slots.extend(removed.iter().map(|(slot, _)| *slot as usize));
             slots
         });
         let was_removed = |slot: u32| match &removed_slots {
-            Some(slots) => slots.contains(&slot),
+            Some(slots) => slots.contains(&(slot as usize)),
             None => removed.iter().any(|(s, _)| *s == slot),
         };
         let rest = new.len() - kept;
