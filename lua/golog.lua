@@ -373,7 +373,8 @@ local function read_domain(env)
     for _, name in ipairs(names_of[set_name]) do
       local other = domain.kind[name]
       if other then
-        raise_at(set_name .. "." .. name, "'%s' is declared twice (also a %s)", name, other)
+        raise_at(set_name .. "." .. name, "'%s' is declared twice (also %s %s)", name,
+          other == "action" and "an" or "a", other)
       end
       domain.kind[name] = KIND_OF_SET[set_name]
     end

@@ -40,10 +40,12 @@ return {
     error = {"D_act[" .. tostring(table_key) .. "]:"}},
   {"do", program = {}, opts = domain(function(E) E.D_fluents[yes] = true end),
     error = {"D_fluents[" .. tostring(yes) .. "]:"}},
+  -- The later set's entry is named, with the kind the earlier set gave the name.
   {"do", program = {}, opts = domain(function(E) E.D_proc.dup = true; E.D_act.dup = true; E.dup = {Poss = yes} end),
-    error = {"dup"}},
+    error = {"golog: D_proc.dup: 'dup' is declared twice (also an action)"}},
   {"do", program = {}, opts = domain(function(E) E.D_fluents.dup2 = true; E.D_act.dup2 = true
-    E.dup2 = {arity = 0, initially = true, Poss = yes} end), error = {"dup2"}},
+    E.dup2 = {arity = 0, initially = true, Poss = yes} end),
+    error = {"golog: D_act.dup2: 'dup2' is declared twice (also a fluent)"}},
   {"do", program = {}, opts = domain(function(E) E.D_act["if"] = true; E["if"] = {Poss = yes} end), error = {"if"}},
   {"do", program = {}, opts = domain(function(E) E.D_proc["while"] = true; E["while"] = {{}, {}} end), error = {"while"}},
   {"do", program = {}, opts = domain(function(E) E.D_act["?"] = true; E["?"] = {Poss = yes} end), error = {"?"}},

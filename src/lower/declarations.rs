@@ -245,23 +245,28 @@ impl Lowerer<'_> {
     /// Reads the whole domain of `env` (Full mode); returns the procedures' bodies to lower.
     pub fn read_domain(&mut self) -> Result<Vec<(Value, String, Vec<StrId>)>> {
         let mut sets = Vec::new();
-        for (set_name, kind) in [
-            ("D_fluents", "fluent"),
-            ("D_act", "action"),
-            ("D_proc", "proc"),
-        ] {
+        for (k, set_name) in ["D_fluents", "D_act", "D_proc"].into_iter().enumerate() {
             let names = self.read_set(set_name)?;
-            for (bytes, id) in &names {
-                if let Some(other) = self.kinds.get(id) {
+            for (i, (bytes, id)) in names.iter().enumerate() {
+                if let Some(&other) = self.kinds.get(id) {
+                    let article = if matches!(other, Named::Action(_)) {
+                        "an"
+                    } else {
+                        "a"
+                    };
                     return Err(Error::at(
                         format!("{set_name}.{}", crate::message_text::from_bytes(bytes)),
                         format!(
-                            "'{}' is declared twice (also a {other})",
-                            crate::message_text::from_bytes(bytes)
+                            "'{}' is declared twice (also {article} {})",
+                            crate::message_text::from_bytes(bytes),
+                            kind_text(other)
                         ),
                     ));
                 }
-                self.kinds.insert(*id, kind);
+                // Each set's names get their ids in this order (below).
+                let i = i as u32;
+                let named = [Named::Fluent(i), Named::Action(i), Named::Proc(i)][k];
+                self.kinds.insert(*id, named);
             }
             sets.push(names);
         }
@@ -356,12 +361,8 @@ impl Lowerer<'_> {
     /// The kind of a name for messages about unknown names.
     pub(super) fn kind_of(&self, name: StrId) -> Result<Option<&'static str>> {
         match self.source {
-            Source::Full => Ok(self.kinds.get(&name).copied()),
-            Source::Fixed => Ok(self.domain.get().lookup(name).map(|n| match n {
-                Named::Fluent(_) => "fluent",
-                Named::Action(_) => "action",
-                Named::Proc(_) => "proc",
-            })),
+            Source::Full => Ok(self.kinds.get(&name).copied().map(kind_text)),
+            Source::Fixed => Ok(self.domain.get().lookup(name).map(kind_text)),
             Source::Lazy => {
                 for (set_name, kind) in [
                     ("D_fluents", "fluent"),
@@ -385,5 +386,14 @@ impl Lowerer<'_> {
                 Ok(None)
             }
         }
+    }
+}
+
+/// The kind of a declared name, as messages write it.
+fn kind_text(named: Named) -> &'static str {
+    match named {
+        Named::Fluent(_) => "fluent",
+        Named::Action(_) => "action",
+        Named::Proc(_) => "proc",
     }
 }

@@ -35,7 +35,7 @@ use ahash::{AHashMap, AHashSet};
 use mlua::{Lua, Table, Value};
 
 use crate::ast::{FormulaId, Program, Slot, StmtId};
-use crate::domain::{AxiomId, Domain};
+use crate::domain::{AxiomId, Domain, Named};
 use crate::error::{Error, Result};
 use crate::lua_host::host_error as host;
 use crate::term::{hash_state, Interner, StrId};
@@ -128,8 +128,8 @@ pub struct Lowerer<'a> {
     pub program: Program,
     domain: DomainRef<'a>,
     source: Source,
-    /// Names of `D_*` sets and the kind each name has (Full mode).
-    kinds: AHashMap<StrId, &'static str>,
+    /// Names of `D_*` sets and what each denotes (Full mode; `Domain::names` once read).
+    kinds: AHashMap<StrId, Named>,
     scopes: AHashMap<Scope, u32>,
     stmt_memo: AHashMap<(usize, Role, usize, u32, u32), StmtId>,
     formula_memo: AHashMap<(usize, Role, usize, u32, u32), Lowered>,
