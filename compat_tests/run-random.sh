@@ -12,8 +12,9 @@
 # and how many ended in each way (so that a generator that only made errors would show);
 # on a difference, the first differing lines of both backends and the command that prints
 # that call's inputs. A missing interpreter is SKIPPED (with GOLOG_REQUIRE_ALL_HOSTS=1, an
-# error); STOCK_HOSTS="luajit" tries fewer (compat_tests/stock-hosts.sh). Exits non-zero when the outputs differ, or a run did not print its COUNT lines (a
-# crash or a hang, stopped after 300 s).
+# error); STOCK_HOSTS="luajit" tries fewer (compat_tests/stock-hosts.sh). Exits non-zero
+# when the outputs differ, or a run did not print its COUNT lines (a crash or a hang,
+# stopped after 300 s).
 set -u
 seeds="${1:-$(seq 1 20)}"
 count="${2:-4000}"

@@ -16,8 +16,8 @@
 -- there are at least 3 runs and they add up to 0.3 s (at most 1000 runs; exactly one run
 -- when the environment has GOLOG_BENCH_ONCE=1): a process's first run can be slower than the
 -- next ones (native elevator(1000) on Lua 5.4, 2026-12-25: 0.081 s and 0.090 s, then
--- 0.064-0.071 s), and the median of three is not. Every run's result is checked; one wrong result makes the case
--- FAIL. Exit status: 0 ok, 1 FAIL, 2 error or bad use.
+-- 0.064-0.071 s), and the median of three is not. Every run's result is checked; one wrong
+-- result makes the case FAIL. Exit status: 0 ok, 1 FAIL, 2 error or bad use.
 --
 -- --impl reference puts lua/?.lua first on package.path; --impl native puts
 -- target/modules/<host>/?.so first on package.cpath (<host> is lua51, lua54 or luajit);

@@ -79,8 +79,8 @@ expected(Mode, Size, Expected) :-
 
 /*  runs(...): one run is K searches; a run shorter than 1 s is repeated until there are at
     least 3 runs and they add up to 0.3 s (at most 1000 runs), the rule of
-    benches/lua/runner.lua. Every run's
-    result is checked; Times are the runs' search times. */
+    benches/lua/runner.lua. Every run's result is checked; Times are the runs' search
+    times. */
 runs(Mode, Program, K, Expected, N0, Spent0, Times0, R0, R, Actions, Solutions, Times) :-
     one_run(Mode, K, Program, Expected, R0, R1, 0, Actions1, none, Solutions1, 0.0-0.0, W-C),
     N1 is N0 + 1,
